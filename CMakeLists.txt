@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.16)
+project(PDEM VERSION 0.1.0 LANGUAGES CXX)
+
+# PDEM: hybrid peridynamics / DEM styles for stock LAMMPS, loaded with `plugin load`.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(PDEM_BUILD_TESTS "Build the GoogleTest suite (needs googletest)" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(PDEMHost)
+
+# Every PDEM object is compiled for exactly one host: its headers, its MPI, its integer sizes.
+add_library(pdem_host INTERFACE)
+target_include_directories(pdem_host INTERFACE "${LAMMPS_INCLUDE_DIR}" "${PDEM_MPI_INCLUDE_DIR}")
+target_compile_definitions(pdem_host INTERFACE ${LAMMPS_SIZE_DEFINE} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+
+# Pure physics laws: header-only, no LAMMPS.
+add_library(pdem_laws INTERFACE)
+target_include_directories(pdem_laws INTERFACE "${PROJECT_SOURCE_DIR}/src")
+
+set(PDEM_STYLE_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_damage_atom.cpp
+)
+
+# pdem_add_plugin(<target> <output name> <host version number to record>)
+function(pdem_add_plugin target output host_num_version)
+  add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/plugin/pdem_plugin.cpp ${PDEM_STYLE_SOURCES})
+  target_link_libraries(${target} PRIVATE pdem_host pdem_laws)
+  target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/src")
+  target_compile_definitions(${target} PRIVATE
+    PDEM_VERSION="${PROJECT_VERSION}"
+    PDEM_HOST_NUM_VERSION=${host_num_version}
+    PDEM_HOST_VERSION_STRING="${LAMMPS_VERSION_STRING}")
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  # No link against liblammps: its symbols resolve when LAMMPS dlopens the plugin.
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME "${output}" SUFFIX ".so"
+    LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+endfunction()
+
+# The `*plugin.so` name lets LAMMPS_PLUGIN_PATH auto-load it at LAMMPS start-up.
+pdem_add_plugin(pdemplugin pdemplugin ${LAMMPS_NUM_VERSION})
+
+# Launcher settings for tools/pdem-lmp: which lmp, which mpirun, where the plugin is.
+file(WRITE "${PROJECT_BINARY_DIR}/pdem-host.env"
+  "PDEM_LMP='${LAMMPS_LMP}'\nPDEM_MPIEXEC='${PDEM_MPIEXEC}'\nPDEM_PLUGIN_DIR='${PROJECT_BINARY_DIR}'\n"
+  "PDEM_HOST_VERSION='${LAMMPS_VERSION_STRING}'\n")
+
+if(PDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(unittest)
+endif()

@@ -1,0 +1,54 @@
+// Keyword/value parsing for PDEM commands, with LAMMPS errors that name the command, the keyword
+// and the expected form, instead of the generic "Expected floating point parameter".
+#ifndef PDEM_COMMON_PARSE_H
+#define PDEM_COMMON_PARSE_H
+
+#include "error.h"
+#include "utils.h"
+
+#include <cmath>
+#include <string>
+
+namespace PDEM {
+
+enum class Range { Any, Positive, NonNegative, UnitInterval /* (0,1] */ };
+
+struct ArgReader {
+  LAMMPS_NS::Error *error;
+  LAMMPS_NS::LAMMPS *lmp;
+  std::string command;    // e.g. "pair_coeff (pdem/pmb)"
+
+  // Value of `keyword`, which sits at arg[iarg]; its value is arg[iarg + 1].
+  double number(int narg, char **arg, int iarg, Range range, const char *meaning) const
+  {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "{}: keyword {} needs a value ({})", command, key, meaning);
+    const std::string text = arg[iarg + 1];
+    if (!LAMMPS_NS::utils::is_double(text))
+      error->all(FLERR, "{}: keyword {} expects a number ({}), got '{}'", command, key, meaning, text);
+    const double value = std::stod(text);
+    const char *want = nullptr;
+    if (!std::isfinite(value)) want = "a finite number";
+    else if (range == Range::Positive && !(value > 0.0)) want = "a positive number";
+    else if (range == Range::NonNegative && !(value >= 0.0)) want = "a number >= 0";
+    else if (range == Range::UnitInterval && !(value > 0.0 && value <= 1.0)) want = "a number in (0,1]";
+    if (want) error->all(FLERR, "{}: keyword {} expects {} ({}), got {}", command, key, want, meaning, text);
+    return value;
+  }
+
+  bool yes_no(int narg, char **arg, int iarg) const
+  {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) error->all(FLERR, "{}: keyword {} needs a value (yes or no)", command, key);
+    const std::string text = arg[iarg + 1];
+    if (text == "yes" || text == "on") return true;
+    if (text == "no" || text == "off") return false;
+    error->all(FLERR, "{}: keyword {} expects yes or no, got '{}'", command, key, text);
+    return false;
+  }
+};
+
+}    // namespace PDEM
+
+#endif

@@ -1,0 +1,424 @@
+// Hertz–Mindlin contact law between two spheres (or a sphere and a flat), header-only.
+//
+// Physics: /work/shared/docs/physics.md §3.  Normal force: Hertz (1882); tangential no-slip
+// stiffness: Mindlin (1949); Coulomb cap; damping of the "Hertz dashpot" kind C = psi sqrt(m* K)
+// with the damping ratio taken from a coefficient of restitution (Tsuji, Tanaka & Ishida 1992,
+// Powder Technol. 71:239; the 2 sqrt(5/6) form as used by Thornton et al. 2013, Powder Technol.
+// 233:30).  Impact time and peak overlap: Johnson, "Contact Mechanics" (1985), §11.1.
+//
+// No LAMMPS includes: these are pure functions of the pair state so that they can be unit-tested
+// against closed-form results (unittest/laws/test_hertz_mindlin.cpp).
+//
+// ---------------------------------------------------------------------------------------------
+// Conventions (read these before calling anything)
+//   * n is the unit normal pointing FROM j TO i:  n = (x_i − x_j)/|x_i − x_j|.
+//   * D (overlap) = r_i + r_j − |x_i − x_j| > 0 while in contact.
+//   * v_n = (v_i − v_j)·n is the normal SEPARATION rate (v_n = −dD/dt): negative while the
+//     spheres approach.  The damped normal force on i along +n is F = F_el − C_n v_n, so the
+//     dashpot pushes apart while approaching (v_n < 0) and pulls while separating.
+//     (physics.md writes "F_n − C_n v_n, v_n = closing rate"; the minus sign is dissipative only
+//     if v_n is read as the separation rate, which is what is implemented here.)
+//   * Forces returned are forces ON i.  The force on j is exactly the negative.
+//   * Tangential history D_t (3 doubles) is the tangential displacement of i relative to j at
+//     the contact point.  The copy that j would keep for the same pair is exactly −D_t.
+//   * Lever arms: the contact point lies on the line of centres at a_i = r_i − D/2 from x_i and
+//     a_j = r_j − D/2 from x_j (a_i + a_j = |x_i − x_j|, so the pair conserves angular momentum).
+//     Torque on i: T_i = (−a_i n) × F_i = −a_i (n × F_i); on j: T_j = −a_j (n × F_i).
+//
+// Mirror property.  A LAMMPS style that evaluates each pair twice (once from each atom) needs the
+// two evaluations to give exactly opposite forces.  Every function below is written so that the
+// call from j's side (n → −n, i ↔ j swapped, history → −history) yields bitwise negated forces
+// and history: only commutative sums (a+b == b+a), products with negated factors, and the same
+// operation order on both sides; IEEE round-to-nearest is symmetric under negation.  Keep it so
+// when editing: never write, e.g., v_i − v_j in one place and −v_j + v_i in another.  (FMA
+// contraction, -ffp-contract=fast, keeps the property too, as long as both calls go through the
+// same compiled code.)
+// ---------------------------------------------------------------------------------------------
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace PDEM {
+namespace laws {
+
+// ---- small vector helpers (double[3], as LAMMPS stores x, v, omega) ------------------------
+
+inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+inline void cross3(const double a[3], const double b[3], double c[3])
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+inline double norm3(const double a[3]) { return std::sqrt(dot3(a, a)); }
+
+// ---- effective properties (physics.md §3) --------------------------------------------------
+// All are symmetric in i, j bitwise: each is built from commutative + and *.
+
+// 1/E* = (1 − nu_i²)/E_i + (1 − nu_j²)/E_j.  E = inf (rigid body) contributes 0.
+inline double effective_modulus(double E_i, double nu_i, double E_j, double nu_j)
+{
+  return 1.0 / ((1.0 - nu_i * nu_i) / E_i + (1.0 - nu_j * nu_j) / E_j);
+}
+
+// 1/G* = (2 − nu_i)/G_i + (2 − nu_j)/G_j  (Mindlin 1949).
+inline double effective_shear_modulus(double G_i, double nu_i, double G_j, double nu_j)
+{
+  return 1.0 / ((2.0 - nu_i) / G_i + (2.0 - nu_j) / G_j);
+}
+
+// Isotropic elasticity: G = E / (2 (1 + nu)).
+inline double shear_modulus_from(double E, double nu) { return E / (2.0 * (1.0 + nu)); }
+
+// a b / (a + b), i.e. 1/(1/a + 1/b); an infinite value (flat wall, fixed body) gives the other.
+inline double harmonic_pair(double a, double b)
+{
+  if (std::isinf(a)) return b;
+  if (std::isinf(b)) return a;
+  return (a * b) / (a + b);
+}
+
+// 1/R* = 1/r_i + 1/r_j  (r_j = inf for a flat).
+inline double effective_radius(double r_i, double r_j) { return harmonic_pair(r_i, r_j); }
+
+// 1/m* = 1/m_i + 1/m_j  (m_j = inf for a fixed wall).
+inline double effective_mass(double m_i, double m_j) { return harmonic_pair(m_i, m_j); }
+
+// Damping ratio of the Hertz dashpot C = psi sqrt(m* K_n) for a coefficient of restitution e:
+//   psi = 2 sqrt(5/6) (−ln e) / sqrt(pi² + ln² e)
+// (Tsuji et al. 1992 form with the linear-dashpot beta = ln e / sqrt(ln² e + pi²); physics.md §3).
+// The resulting restitution is independent of impact speed (the damped Hertz equation has no
+// velocity scale) and equals e when the contact ends at D = 0, i.e. when the normal force may
+// turn tensile at the end of the contact (AllowTensile = true below).  With the default clamp
+// F >= 0 the particles separate earlier and the effective restitution is HIGHER than e (see the
+// unit test: about 0.397 for e = 0.3, 0.550 for 0.5, 0.718 for 0.7, 0.902 for 0.9).
+// e is meant in (0, 1]; e = 1 gives 0, e <= 0 gives the e -> 0 limit 2 sqrt(5/6).
+inline double damping_ratio_from_restitution(double e)
+{
+  const double pi = 3.14159265358979323846;
+  if (e >= 1.0) return 0.0;
+  if (!(e > 0.0)) return 2.0 * std::sqrt(5.0 / 6.0);
+  const double l = std::log(e);
+  return 2.0 * std::sqrt(5.0 / 6.0) * (-l) / std::sqrt(pi * pi + l * l);
+}
+
+// ---- elastic Hertz impact, closed form (Johnson 1985 §11.1; physics.md §3) ------------------
+// For two bodies approaching at relative normal speed v, no damping, no friction.
+
+inline double hertz_max_overlap(double m_star, double E_star, double R_star, double v)
+{
+  return std::pow(15.0 * m_star * v * v / (16.0 * E_star * std::sqrt(R_star)), 0.4);
+}
+
+inline double hertz_max_force(double E_star, double R_star, double D_max)
+{
+  return 4.0 / 3.0 * E_star * std::sqrt(R_star) * D_max * std::sqrt(D_max);
+}
+
+// t_c = 2.9433 D_max / v; the constant is 2 ∫_0^1 dx / sqrt(1 − x^{5/2})
+//   = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) = 2.9432752 (energy integral of the Hertz impact).
+// Useful for the time-step limit dt <= t_c / N (physics.md §4).
+inline double hertz_contact_time(double m_star, double E_star, double R_star, double v)
+{
+  return 2.9432751843247 * hertz_max_overlap(m_star, E_star, R_star, v) / v;
+}
+
+// ---- pair constants, derived once ----------------------------------------------------------
+
+struct ContactPair {
+  double E_star = 0.0;  // effective Young's modulus
+  double G_star = 0.0;  // effective shear modulus
+  double R_star = 0.0;  // effective radius
+  double m_star = 0.0;  // effective mass
+  double psi_n = 0.0;   // normal damping ratio
+  double psi_t = 0.0;   // tangential damping ratio
+  double lambda = 0.0;  // Coulomb friction coefficient
+
+  // derived: K_n = kn_pref sqrt(D), K_t = kt_pref sqrt(D), C = c*_pref sqrt(K)
+  double kn_pref = 0.0;  // 2 E* sqrt(R*)
+  double kt_pref = 0.0;  // 8 G* sqrt(R*)
+  double cn_pref = 0.0;  // psi_n sqrt(m*)
+  double ct_pref = 0.0;  // psi_t sqrt(m*)
+
+  ContactPair() = default;
+  ContactPair(double E_star_, double G_star_, double R_star_, double m_star_, double psi_n_,
+              double psi_t_, double lambda_) :
+      E_star(E_star_), G_star(G_star_), R_star(R_star_), m_star(m_star_), psi_n(psi_n_),
+      psi_t(psi_t_), lambda(lambda_)
+  {
+    const double sR = std::sqrt(R_star);
+    const double sm = std::sqrt(m_star);
+    kn_pref = 2.0 * E_star * sR;
+    kt_pref = 8.0 * G_star * sR;
+    cn_pref = psi_n * sm;
+    ct_pref = psi_t * sm;
+  }
+};
+
+// Per-sphere material and geometry, for the convenience constructor below.
+struct SphereProps {
+  double E, nu, G, r, m;  // G: give shear_modulus_from(E, nu) for an isotropic solid
+};
+
+inline ContactPair make_contact_pair(const SphereProps &i, const SphereProps &j, double psi_n,
+                                     double psi_t, double lambda)
+{
+  return ContactPair(effective_modulus(i.E, i.nu, j.E, j.nu),
+                     effective_shear_modulus(i.G, i.nu, j.G, j.nu), effective_radius(i.r, j.r),
+                     effective_mass(i.m, j.m), psi_n, psi_t, lambda);
+}
+
+// ---- geometry ------------------------------------------------------------------------------
+
+struct ContactGeometry {
+  double n[3] = {0.0, 0.0, 0.0};  // unit normal, from j to i
+  double dist = 0.0;              // |x_i − x_j|
+  double D = 0.0;                 // overlap r_i + r_j − dist
+  double a_i = 0.0;               // lever arm x_i -> contact point (along −n)
+  double a_j = 0.0;               // lever arm x_j -> contact point (along +n)
+};
+
+// Fills g and returns true when the spheres overlap (D > 0).
+inline bool sphere_sphere_geometry(const double x_i[3], const double x_j[3], double r_i, double r_j,
+                                   ContactGeometry &g)
+{
+  const double d[3] = {x_i[0] - x_j[0], x_i[1] - x_j[1], x_i[2] - x_j[2]};
+  g.dist = norm3(d);
+  g.D = (r_i + r_j) - g.dist;
+  if (!(g.D > 0.0) || g.dist <= 0.0) return false;
+  for (int k = 0; k < 3; ++k) g.n[k] = d[k] / g.dist;
+  g.a_i = r_i - 0.5 * g.D;
+  g.a_j = r_j - 0.5 * g.D;
+  return true;
+}
+
+// Relative velocity of i with respect to j at the contact point:
+//   v_rel = (v_i + w_i × (−a_i n)) − (v_j + w_j × (a_j n)) = (v_i − v_j) − (a_i w_i + a_j w_j) × n
+// Written with the commutative sum a_i w_i + a_j w_j so that the call from j's side gives −v_rel.
+inline void contact_velocity(const double v_i[3], const double v_j[3], const double w_i[3],
+                             const double w_j[3], const double n[3], double a_i, double a_j,
+                             double v_rel[3])
+{
+  const double W[3] = {a_i * w_i[0] + a_j * w_j[0], a_i * w_i[1] + a_j * w_j[1],
+                       a_i * w_i[2] + a_j * w_j[2]};
+  double c[3];
+  cross3(W, n, c);
+  for (int k = 0; k < 3; ++k) v_rel[k] = (v_i[k] - v_j[k]) - c[k];
+}
+
+// Normal separation rate v_n = (v_i − v_j)·n (from centre velocities: rotation has no normal
+// component) and tangential part v_t = v_rel − (v_rel·n) n of the contact velocity.
+inline double normal_rate(const double v_i[3], const double v_j[3], const double n[3])
+{
+  const double dv[3] = {v_i[0] - v_j[0], v_i[1] - v_j[1], v_i[2] - v_j[2]};
+  return dot3(dv, n);
+}
+
+inline void tangential_part(const double v[3], const double n[3], double v_t[3])
+{
+  const double vn = dot3(v, n);
+  for (int k = 0; k < 3; ++k) v_t[k] = v[k] - vn * n[k];
+}
+
+// ---- normal force --------------------------------------------------------------------------
+
+struct NormalForce {
+  double F = 0.0;     // total normal force on i along +n (>= 0 unless AllowTensile)
+  double F_el = 0.0;  // elastic Hertz part 4/3 E* sqrt(R*) D^{3/2}
+  double K_n = 0.0;   // tangent stiffness 2 E* sqrt(R* D)
+};
+
+// Hertz normal force with optional dashpot C_n = psi_n sqrt(m* K_n):
+//   F = 4/3 E* sqrt(R*) D^{3/2} − C_n v_n,   v_n = (v_i − v_j)·n (separation rate, see top).
+// Damped = false compiles the dashpot away (and ignores v_n).
+// AllowTensile = false (default) clamps F >= 0: a contact cannot pull.  The restitution formula
+// above assumes the contact ends at D = 0, i.e. AllowTensile = true; with the clamp the contact
+// ends once F reaches 0 (before D = 0) and the achieved restitution is higher than requested.
+template <bool Damped, bool AllowTensile = false>
+inline NormalForce hertz_normal(const ContactPair &p, double D, double v_n)
+{
+  NormalForce r;
+  const double sD = std::sqrt(D);
+  r.K_n = p.kn_pref * sD;
+  r.F_el = (2.0 / 3.0) * r.K_n * D;  // = 4/3 E* sqrt(R*) D^{3/2}
+  r.F = r.F_el;
+  if constexpr (Damped) r.F = r.F_el - p.cn_pref * std::sqrt(r.K_n) * v_n;
+  if constexpr (!AllowTensile) r.F = std::max(r.F, 0.0);
+  return r;
+}
+
+// ---- tangential (Mindlin no-slip stiffness + Coulomb cap) -----------------------------------
+
+// Step (a): bring an old history vector into the current tangent plane (normal n), keeping its
+// magnitude: the pair has rotated as a whole, the stored spring must not shrink.  A history
+// parallel to n (degenerate) is dropped.
+inline void rotate_history_into_plane(double h[3], const double n[3])
+{
+  const double h2 = dot3(h, h);
+  if (h2 == 0.0) return;
+  const double hn = dot3(h, n);
+  double t[3];
+  for (int k = 0; k < 3; ++k) t[k] = h[k] - hn * n[k];
+  const double t2 = dot3(t, t);
+  if (t2 == 0.0) {
+    h[0] = h[1] = h[2] = 0.0;
+    return;
+  }
+  const double s = std::sqrt(h2 / t2);
+  for (int k = 0; k < 3; ++k) h[k] = t[k] * s;
+}
+
+// Steps (a)–(d) for one time step.  history: tangential displacement D_t (in/out).
+// v_t: tangential relative contact velocity of i w.r.t. j; Fn_abs: |F_n| for the Coulomb cap.
+//   (a) rotate history into the tangent plane, (b) D_t += v_t dt, (c) F_t = −K_t D_t − C_t v_t,
+//   (d) if |F_t| > lambda |F_n|: F_t *= lambda |F_n| / |F_t|, D_t = −(F_t + C_t v_t)/K_t.
+// K_t = 8 G* sqrt(R* D), C_t = psi_t sqrt(m* K_t).  Returns true when the contact slid.
+// Damped = false removes C_t; Coulomb = false removes the cap (infinitely rough contact).
+template <bool Damped, bool Coulomb = true>
+inline bool mindlin_tangential(const ContactPair &p, double D, double Fn_abs, const double n[3],
+                               const double v_t[3], double dt, double history[3], double F_t[3])
+{
+  rotate_history_into_plane(history, n);
+  for (int k = 0; k < 3; ++k) history[k] += v_t[k] * dt;
+
+  const double K_t = p.kt_pref * std::sqrt(D);
+  double C_t = 0.0;
+  if constexpr (Damped) C_t = p.ct_pref * std::sqrt(K_t);
+
+  for (int k = 0; k < 3; ++k) {
+    if constexpr (Damped)
+      F_t[k] = -(K_t * history[k] + C_t * v_t[k]);
+    else
+      F_t[k] = -(K_t * history[k]);
+  }
+
+  if constexpr (Coulomb) {
+    const double Fmax = p.lambda * Fn_abs;
+    const double F2 = dot3(F_t, F_t);
+    if (F2 > Fmax * Fmax) {
+      const double s = Fmax / std::sqrt(F2);
+      for (int k = 0; k < 3; ++k) F_t[k] *= s;
+      // keep the spring consistent with the sliding force, so that on reversal the contact
+      // sticks again from the Coulomb limit instead of from a stretched, unphysical spring
+      for (int k = 0; k < 3; ++k) {
+        if constexpr (Damped)
+          history[k] = -(F_t[k] + C_t * v_t[k]) / K_t;
+        else
+          history[k] = -F_t[k] / K_t;
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+// ---- torques -------------------------------------------------------------------------------
+
+// Torques from the tangential force F_i (on i) acting at the contact point:
+//   T_i = (−a_i n) × F_i = −a_i (n × F_i),   T_j = (a_j n) × (−F_i) = −a_j (n × F_i).
+// Computed from j's side (−n, −F_i) the cross product is bitwise the same, so T_j agrees.
+inline void contact_torques(const double n[3], const double F_i[3], double a_i, double a_j,
+                            double T_i[3], double T_j[3])
+{
+  double c[3];
+  cross3(n, F_i, c);
+  for (int k = 0; k < 3; ++k) {
+    T_i[k] = -a_i * c[k];
+    T_j[k] = -a_j * c[k];
+  }
+}
+
+// ---- full pair evaluation ------------------------------------------------------------------
+
+struct PairResult {
+  double F_i[3] = {0.0, 0.0, 0.0};  // total force on i (force on j = −F_i)
+  double T_i[3] = {0.0, 0.0, 0.0};  // torque on i
+  double T_j[3] = {0.0, 0.0, 0.0};  // torque on j
+  double F_n = 0.0;                 // normal force magnitude along n (signed if tensile allowed)
+  bool slid = false;
+};
+
+// One Hertz–Mindlin contact for one time step.  history: D_t of i relative to j (in/out),
+// ignored when Friction = false (frictionless contact: no tangential force, no torque).
+// v, w: centre velocities and angular velocities; the geometry from sphere_sphere_geometry (or
+// built by hand for a flat wall: n = wall normal, D = r_i − distance, a_j unused if w_j = 0).
+template <bool NormalDamping, bool TangentialDamping, bool Friction, bool AllowTensile = false>
+inline PairResult hertz_mindlin_pair(const ContactPair &p, const ContactGeometry &g,
+                                     const double v_i[3], const double v_j[3], const double w_i[3],
+                                     const double w_j[3], double dt, double history[3])
+{
+  PairResult r;
+  const double v_n = normal_rate(v_i, v_j, g.n);
+  const NormalForce nf = hertz_normal<NormalDamping, AllowTensile>(p, g.D, v_n);
+  r.F_n = nf.F;
+  for (int k = 0; k < 3; ++k) r.F_i[k] = nf.F * g.n[k];
+
+  if constexpr (Friction) {
+    double v_rel[3], v_t[3], F_t[3];
+    contact_velocity(v_i, v_j, w_i, w_j, g.n, g.a_i, g.a_j, v_rel);
+    tangential_part(v_rel, g.n, v_t);
+    r.slid = mindlin_tangential<TangentialDamping, true>(p, g.D, std::fabs(nf.F), g.n, v_t, dt,
+                                                         history, F_t);
+    for (int k = 0; k < 3; ++k) r.F_i[k] += F_t[k];
+    contact_torques(g.n, F_t, g.a_i, g.a_j, r.T_i, r.T_j);
+  }
+  return r;
+}
+
+// ---- rolling resistance (optional, separate) -----------------------------------------------
+//
+// Elastic–plastic spring (Ai, Chen, Rotter & Ooi 2011, "Assessment of rolling resistance models
+// in discrete element simulations", Powder Technol. 206:269, model C without its viscous part;
+// Iwashita & Oda 1998):
+//   relative rolling rotation  theta_r += w_r dt,  w_r = tangential part of (w_i − w_j)
+//   spring stiffness           k_r = 2.25 K_n mu_r² R*²   (Ai et al. eq. 11, with the Hertz K_n)
+//   torque on i                M_i = −k_r theta_r, capped |M_i| <= mu_r R* |F_n|, and on the cap
+//                              theta_r = −M_i / k_r (as for the tangential spring); M_j = −M_i.
+// Unlike the constant-torque model (below) it lets a sphere come to rest without chattering.
+// theta_r is one more per-contact history (3 doubles), kept by j as −theta_r.  Returns true when
+// the torque is at its cap (full rolling).
+inline bool rolling_resistance_epsd(const ContactPair &p, double mu_r, double K_n, double Fn_abs,
+                                    const double n[3], const double w_i[3], const double w_j[3],
+                                    double dt, double theta_r[3], double M_i[3])
+{
+  const double dw[3] = {w_i[0] - w_j[0], w_i[1] - w_j[1], w_i[2] - w_j[2]};
+  double w_r[3];
+  tangential_part(dw, n, w_r);
+  rotate_history_into_plane(theta_r, n);
+  for (int k = 0; k < 3; ++k) theta_r[k] += w_r[k] * dt;
+  const double k_r = 2.25 * K_n * (mu_r * mu_r) * (p.R_star * p.R_star);
+  for (int k = 0; k < 3; ++k) M_i[k] = -(k_r * theta_r[k]);
+  const double Mmax = mu_r * p.R_star * Fn_abs;
+  const double M2 = dot3(M_i, M_i);
+  if (M2 > Mmax * Mmax) {
+    const double s = Mmax / std::sqrt(M2);
+    for (int k = 0; k < 3; ++k) M_i[k] *= s;
+    for (int k = 0; k < 3; ++k) theta_r[k] = (k_r > 0.0) ? -M_i[k] / k_r : 0.0;
+    return true;
+  }
+  return false;
+}
+
+// Constant-torque rolling resistance (Ai et al. 2011, model A; Zhou et al. 1999):
+//   M_i = −mu_r R* |F_n| w_r / |w_r|,  w_r = tangential part of (w_i − w_j);  M_j = −M_i.
+// No history, but it reverses sign every step once w_r ≈ 0 (chatter); w_eps sets a rate below
+// which the torque is scaled down linearly (w_eps = 0 disables that).
+inline void rolling_resistance_constant(const ContactPair &p, double mu_r, double Fn_abs,
+                                        const double n[3], const double w_i[3],
+                                        const double w_j[3], double w_eps, double M_i[3])
+{
+  const double dw[3] = {w_i[0] - w_j[0], w_i[1] - w_j[1], w_i[2] - w_j[2]};
+  double w_r[3];
+  tangential_part(dw, n, w_r);
+  const double wm = norm3(w_r);
+  const double Mmax = mu_r * p.R_star * Fn_abs;
+  double s = 0.0;
+  if (wm > 0.0) s = (wm > w_eps) ? Mmax / wm : Mmax / w_eps;
+  for (int k = 0; k < 3; ++k) M_i[k] = -(s * w_r[k]);
+}
+
+}  // namespace laws
+}  // namespace PDEM

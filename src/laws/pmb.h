@@ -1,0 +1,99 @@
+// Bond-based prototype micro-elastic brittle (PMB) peridynamics: the law of one bond.
+//
+// Pure functions, no LAMMPS. Notation and formulas: shared/docs/physics.md section 1
+// (Silling 2000; Silling & Askari 2005; Walayat et al. 2023, eq. 6 for the plastic bond).
+// All quantities SI. A "bond" joins points i and j; xi = |X_j - X_i| is its reference length.
+#ifndef PDEM_LAWS_PMB_H
+#define PDEM_LAWS_PMB_H
+
+#include <cmath>
+
+namespace PDEM {
+namespace laws {
+
+constexpr double pi = 3.14159265358979323846;
+
+// Bond-based PD in 3D fixes Poisson's ratio at 1/4, so K = E / (3 (1 - 2 nu)) = 2E/3.
+constexpr double bond_based_poisson_ratio = 0.25;
+
+inline double bulk_modulus_from_youngs(double youngs)
+{
+  return youngs / (3.0 * (1.0 - 2.0 * bond_based_poisson_ratio));
+}
+
+// Micro-modulus c = 18 K / (pi delta^4) (3D, constant micro-modulus).
+inline double micromodulus(double youngs, double horizon)
+{
+  const double d2 = horizon * horizon;
+  return 18.0 * bulk_modulus_from_youngs(youngs) / (pi * d2 * d2);
+}
+
+// Critical stretch from the fracture energy: s0 = sqrt(5 G0 / (9 K delta)).
+inline double critical_stretch_from_fracture_energy(double g0, double youngs, double horizon)
+{
+  return std::sqrt(5.0 * g0 / (9.0 * bulk_modulus_from_youngs(youngs) * horizon));
+}
+
+// Inverse of the above: the fracture energy a critical stretch implies.
+inline double fracture_energy_from_critical_stretch(double s0, double youngs, double horizon)
+{
+  return 9.0 * bulk_modulus_from_youngs(youngs) * horizon * s0 * s0 / 5.0;
+}
+
+// Partial-volume factor of a partner at reference distance xi, for lattice spacing dx:
+// the fraction of the partner's cubic cell inside the horizon, approximated along the bond,
+// beta = (delta + dx/2 - xi) / dx on delta - dx/2 < xi <= delta + dx/2, 1 inside, 0 outside.
+inline double partial_volume_factor(double xi, double horizon, double dx)
+{
+  const double half = 0.5 * dx;
+  if (xi <= horizon - half) return 1.0;
+  if (xi > horizon + half) return 0.0;
+  return (horizon + half - xi) / dx;
+}
+
+// Silling & Askari (2005) stability: dt_i = sqrt(2 rho_i / sum_j (V_j c / xi_ij)).
+// `stiffness_sum` is sum_j V_j c_ij / xi_ij over the intact family of i.
+inline double stable_time_step(double density, double stiffness_sum)
+{
+  return stiffness_sum > 0.0 ? std::sqrt(2.0 * density / stiffness_sum) : HUGE_VAL;
+}
+
+inline double stretch(double length, double ref_length) { return (length - ref_length) / ref_length; }
+
+// Elastic-perfectly-plastic bond (Walayat et al. 2023, eq. 6): the elastic part of the stretch,
+// s - s_p, is capped at +/- s_y; beyond it the permanent set s_p follows. Returns s - s_p.
+// A perfectly elastic bond is the limit s_y -> infinity (s_p stays 0).
+inline double elastic_stretch_with_yield(double s, double yield_stretch, double &plastic_set)
+{
+  double elastic = s - plastic_set;
+  if (elastic > yield_stretch) {
+    plastic_set = s - yield_stretch;
+    elastic = yield_stretch;
+  } else if (elastic < -yield_stretch) {
+    plastic_set = s + yield_stretch;
+    elastic = -yield_stretch;
+  }
+  return elastic;
+}
+
+// Force magnitude on i along the unit vector from i to j: f = c s V_i V_j (a force, in N).
+// `bond_stiffness` = c * V_i * V_j * beta folds the constants of one bond together.
+inline double bond_force(double bond_stiffness, double elastic_stretch)
+{
+  return bond_stiffness * elastic_stretch;
+}
+
+// Strain energy stored in the bond: w = 1/2 c s^2 xi V_i V_j (shared equally by its two ends).
+// For a plastic bond this is the recoverable (elastic) part only.
+inline double bond_energy(double bond_stiffness, double elastic_stretch, double ref_length)
+{
+  return 0.5 * bond_stiffness * elastic_stretch * elastic_stretch * ref_length;
+}
+
+// Breaking is decided on the total stretch: once s > s0 the bond is gone for ever.
+inline bool bond_breaks(double s, double critical_stretch) { return s > critical_stretch; }
+
+}    // namespace laws
+}    // namespace PDEM
+
+#endif

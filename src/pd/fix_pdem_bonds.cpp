@@ -1,0 +1,196 @@
+#include "pd/fix_pdem_bonds.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "memory.h"
+
+#include <algorithm>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace PDEM {
+
+FixBonds::FixBonds(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+{
+  if (narg != 3) error->all(FLERR, "Illegal fix {} command: it takes no arguments", style);
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;       // atoms created later start with an empty family
+  maxexchange_dynamic = 1;    // the width is known only once the families are built
+  maxexchange = values_per_atom(0);
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+}
+
+void FixBonds::set_arrays(int i)
+{
+  npartner[i] = 0;
+  family_volume[i] = broken_volume[i] = 0.0;
+}
+
+FixBonds::~FixBonds()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(npartner);
+  memory->destroy(partner);
+  memory->destroy(ref_length);
+  memory->destroy(broken);
+  memory->destroy(plastic_set);
+  memory->destroy(family_volume);
+  memory->destroy(broken_volume);
+}
+
+void FixBonds::grow_bond_arrays(int nrows)
+{
+  if (max_partners == 0) return;
+  memory->grow(partner, nrows, max_partners, "pdem/bonds:partner");
+  memory->grow(ref_length, nrows, max_partners, "pdem/bonds:ref_length");
+  memory->grow(broken, nrows, max_partners, "pdem/bonds:broken");
+  if (has_plastic_set) memory->grow(plastic_set, nrows, max_partners, "pdem/bonds:plastic_set");
+}
+
+void FixBonds::grow_arrays(int nmax)
+{
+  memory->grow(npartner, nmax, "pdem/bonds:npartner");
+  memory->grow(family_volume, nmax, "pdem/bonds:family_volume");
+  memory->grow(broken_volume, nmax, "pdem/bonds:broken_volume");
+  nmax_local = nmax;
+  grow_bond_arrays(nmax);
+}
+
+void FixBonds::set_width(int width, bool with_plastic_set)
+{
+  if (width <= max_partners && with_plastic_set == has_plastic_set) return;
+  // Row-major 2D arrays: copy through temporaries so existing families survive a widening.
+  const int nrows = nmax_local, old_width = max_partners;
+  const bool had_plastic = has_plastic_set;
+  tagint **old_partner = partner;
+  double **old_ref = ref_length, **old_plastic = plastic_set;
+  unsigned char **old_broken = broken;
+  partner = nullptr, ref_length = nullptr, plastic_set = nullptr, broken = nullptr;
+
+  max_partners = std::max(width, old_width);
+  has_plastic_set = with_plastic_set || had_plastic;
+  grow_bond_arrays(nrows);
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    for (int p = 0; p < npartner[i]; p++) {
+      partner[i][p] = old_partner[i][p];
+      ref_length[i][p] = old_ref[i][p];
+      broken[i][p] = old_broken[i][p];
+      if (has_plastic_set) plastic_set[i][p] = had_plastic ? old_plastic[i][p] : 0.0;
+    }
+  }
+  if (old_width == 0 && nlocal > 0 && has_plastic_set)
+    for (int i = 0; i < nlocal; i++) std::fill_n(plastic_set[i], max_partners, 0.0);
+  memory->destroy(old_partner);
+  memory->destroy(old_ref);
+  memory->destroy(old_broken);
+  memory->destroy(old_plastic);
+  maxexchange = values_per_atom(max_partners);
+}
+
+void FixBonds::copy_arrays(int i, int j, int)
+{
+  npartner[j] = npartner[i];
+  family_volume[j] = family_volume[i];
+  broken_volume[j] = broken_volume[i];
+  const int n = npartner[i];
+  if (n == 0) return;
+  std::memcpy(partner[j], partner[i], n * sizeof(tagint));
+  std::memcpy(ref_length[j], ref_length[i], n * sizeof(double));
+  std::memcpy(broken[j], broken[i], n * sizeof(unsigned char));
+  if (has_plastic_set) std::memcpy(plastic_set[j], plastic_set[i], n * sizeof(double));
+}
+
+// One atom's family as doubles: n, family volume, broken volume, then per bond
+// (partner ID, reference length, broken flag[, plastic set]).
+int FixBonds::pack_exchange(int i, double *buf)
+{
+  int m = 0;
+  const int n = npartner[i];
+  buf[m++] = n;
+  buf[m++] = family_volume[i];
+  buf[m++] = broken_volume[i];
+  for (int p = 0; p < n; p++) {
+    buf[m++] = ubuf(partner[i][p]).d;
+    buf[m++] = ref_length[i][p];
+    buf[m++] = broken[i][p];
+    if (has_plastic_set) buf[m++] = plastic_set[i][p];
+  }
+  return m;
+}
+
+int FixBonds::unpack_exchange(int i, double *buf)
+{
+  int m = 0;
+  const int n = static_cast<int>(buf[m++]);
+  if (n > max_partners) error->one(FLERR, "PDEM/BONDS: received a family of {} bonds, wider than {}", n, max_partners);
+  npartner[i] = n;
+  family_volume[i] = buf[m++];
+  broken_volume[i] = buf[m++];
+  for (int p = 0; p < n; p++) {
+    partner[i][p] = (tagint) ubuf(buf[m++]).i;
+    ref_length[i][p] = buf[m++];
+    broken[i][p] = static_cast<unsigned char>(buf[m++]);
+    if (has_plastic_set) plastic_set[i][p] = buf[m++];
+  }
+  return m;
+}
+
+void FixBonds::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  double list[3] = {built ? 1.0 : 0.0, (double) max_partners, has_plastic_set ? 1.0 : 0.0};
+  int size = sizeof(list);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 3, fp);
+}
+
+void FixBonds::restart(char *buf)
+{
+  auto *list = reinterpret_cast<double *>(buf);
+  set_width(static_cast<int>(list[1]), list[2] != 0.0);
+  built = list[0] != 0.0;
+}
+
+int FixBonds::pack_restart(int i, double *buf)
+{
+  // LAMMPS convention: the first value counts all values of this fix for the atom.
+  const int m = pack_exchange(i, buf + 1);
+  buf[0] = m + 1;
+  return m + 1;
+}
+
+void FixBonds::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  unpack_exchange(nlocal, &extra[nlocal][m + 1]);
+}
+
+int FixBonds::size_restart(int i) { return 1 + values_per_atom(npartner[i]); }
+int FixBonds::maxsize_restart() { return 1 + values_per_atom(max_partners); }
+
+int FixBonds::find_partner(int i, tagint partner_tag) const
+{
+  const tagint *begin = partner[i], *end = partner[i] + npartner[i];
+  const tagint *it = std::lower_bound(begin, end, partner_tag);
+  return (it != end && *it == partner_tag) ? static_cast<int>(it - begin) : -1;
+}
+
+double FixBonds::memory_usage()
+{
+  const double per_bond = sizeof(tagint) + sizeof(double) + sizeof(unsigned char) +
+      (has_plastic_set ? sizeof(double) : 0.0);
+  return (double) nmax_local * (sizeof(int) + 2.0 * sizeof(double) + max_partners * per_bond);
+}
+
+}    // namespace PDEM

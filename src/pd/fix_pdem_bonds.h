@@ -1,0 +1,63 @@
+// Bond families of the PD points, stored per atom so they migrate with atoms and go into restarts.
+//
+// Internal: created by pair pdem/pmb (style PDEM/BONDS); decks never name it. Each PD point keeps
+// its family as partners sorted by atom ID, with the reference length and the state of every bond.
+// The per-step force loop does not read this storage: the pair style compiles it into a flat
+// local-index bond list whenever atoms migrate or are re-sorted.
+#ifndef PDEM_FIX_BONDS_H
+#define PDEM_FIX_BONDS_H
+
+#include "fix.h"
+
+namespace PDEM {
+
+class FixBonds : public LAMMPS_NS::Fix {
+ public:
+  FixBonds(LAMMPS_NS::LAMMPS *, int, char **);
+  ~FixBonds() override;
+  int setmask() override { return 0; }    // no per-step work of its own
+
+  // Sizes the per-bond arrays once families are known; keeps any existing content.
+  void set_width(int max_partners, bool with_plastic_set);
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  // Index of `partner_tag` in the family of local atom i, or -1 (families are sorted by tag).
+  int find_partner(int i, LAMMPS_NS::tagint partner_tag) const;
+  double damage(int i) const
+  {
+    return family_volume[i] > 0.0 ? broken_volume[i] / family_volume[i] : 0.0;
+  }
+
+  bool built = false;        // families exist (built at the first run, or read from a restart)
+  int max_partners = 0;      // width of the per-bond arrays, the same on every rank
+  bool has_plastic_set = false;
+
+  int *npartner = nullptr;                   // family size of each atom
+  LAMMPS_NS::tagint **partner = nullptr;     // partner atom IDs, ascending
+  double **ref_length = nullptr;             // |X_j - X_i| in the reference configuration
+  unsigned char **broken = nullptr;          // 1 once the bond has broken (never heals)
+  double **plastic_set = nullptr;            // permanent stretch s_p (plastic bonds only)
+  double *family_volume = nullptr;           // sum of beta V_j over the initial family
+  double *broken_volume = nullptr;           // the part of it whose bonds have broken
+
+ private:
+  int nmax_local = 0;
+  void grow_bond_arrays(int nrows);
+  int values_per_atom(int n) const { return 3 + n * (has_plastic_set ? 4 : 3); }
+};
+
+}    // namespace PDEM
+
+#endif

@@ -1,0 +1,650 @@
+#include "pd/pair_pdem_pmb.h"
+
+#include "common/parse.h"
+#include "laws/pmb.h"
+#include "pd/fix_pdem_bonds.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+
+namespace PDEM {
+
+namespace {
+constexpr double not_given = std::numeric_limits<double>::quiet_NaN();
+constexpr double unbounded = std::numeric_limits<double>::infinity();
+bool given(double v) { return !std::isnan(v); }
+// Masses and volumes come from decks with a handful of digits; tolerate that, not a factor.
+constexpr double mass_tolerance = 1.0e-6;
+}    // namespace
+
+PairPMB::PairPMB(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  one_coeff = 0;
+  manybody_flag = 1;              // a bond's force is not a function of the pair distance alone
+  no_virial_fdotr_compute = 1;    // ghost forces are not used, so f.r over ghosts is wrong
+  centroidstressflag = CENTROID_SAME;
+}
+
+PairPMB::~PairPMB()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(density);
+    memory->destroy(youngs_in);
+    memory->destroy(crit_stretch_in);
+    memory->destroy(fracture_energy_in);
+    memory->destroy(yield_in);
+    memory->destroy(micromodulus);
+    memory->destroy(crit_stretch);
+    memory->destroy(yield_stretch);
+  }
+  // The storage fix may already be gone (plugin unload, `unfix`); never touch a stale pointer.
+  if (modify && modify->get_fix_by_id(bonds_fix_id)) modify->delete_fix(bonds_fix_id);
+}
+
+void PairPMB::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(density, n, "pair:density");
+  memory->create(youngs_in, n, n, "pair:youngs_in");
+  memory->create(crit_stretch_in, n, n, "pair:crit_stretch_in");
+  memory->create(fracture_energy_in, n, n, "pair:fracture_energy_in");
+  memory->create(yield_in, n, n, "pair:yield_in");
+  memory->create(micromodulus, n, n, "pair:micromodulus");
+  memory->create(crit_stretch, n, n, "pair:crit_stretch");
+  memory->create(yield_stretch, n, n, "pair:yield_stretch");
+  for (int i = 0; i < n; i++) {
+    density[i] = not_given;
+    for (int j = 0; j < n; j++) {
+      setflag[i][j] = 0;
+      youngs_in[i][j] = crit_stretch_in[i][j] = fracture_energy_in[i][j] = yield_in[i][j] = not_given;
+      micromodulus[i][j] = crit_stretch[i][j] = 0.0;
+      yield_stretch[i][j] = unbounded;
+    }
+  }
+}
+
+/* pair_style pdem/pmb horizon [partial_volume yes|no] */
+void PairPMB::settings(int narg, char **arg)
+{
+  const ArgReader args{error, lmp, "pair_style pdem/pmb"};
+  if (narg < 1)
+    error->all(FLERR, "Illegal pair_style pdem/pmb command: expected 'pair_style pdem/pmb <horizon> "
+                      "[partial_volume yes|no]'");
+  if (!utils::is_double(arg[0]) || !(std::stod(arg[0]) > 0.0))
+    error->all(FLERR, "pair_style pdem/pmb: the horizon (first argument) must be a positive length, got '{}'",
+               arg[0]);
+  horizon = std::stod(arg[0]);
+  partial_volume = true;
+  for (int iarg = 1; iarg < narg; iarg += 2) {
+    if (strcmp(arg[iarg], "partial_volume") == 0)
+      partial_volume = args.yes_no(narg, arg, iarg);
+    else
+      error->all(FLERR, "pair_style pdem/pmb: unknown keyword '{}' (known: partial_volume)", arg[iarg]);
+  }
+}
+
+/* pair_coeff I J [E value] [rho value] [s0 value | G0 value] [yield value] */
+void PairPMB::coeff(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "Incorrect args for pair coefficients: pair_coeff I J keyword value ...");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  const ArgReader args{error, lmp, "pair_coeff (pdem/pmb)"};
+  double youngs = not_given, rho = not_given, s0 = not_given, g0 = not_given, yield = not_given;
+  for (int iarg = 2; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (key == "E") youngs = args.number(narg, arg, iarg, Range::Positive, "Young's modulus, Pa");
+    else if (key == "rho") rho = args.number(narg, arg, iarg, Range::Positive, "mass density, kg/m^3");
+    else if (key == "s0") s0 = args.number(narg, arg, iarg, Range::Positive, "critical stretch");
+    else if (key == "G0") g0 = args.number(narg, arg, iarg, Range::Positive, "fracture energy, J/m^2");
+    else if (key == "yield") yield = args.number(narg, arg, iarg, Range::Positive, "yield stretch");
+    else if (key == "nu")
+      error->all(FLERR, "pair_coeff (pdem/pmb): bond-based PD fixes Poisson's ratio at 1/4; "
+                        "keyword nu is not accepted (E alone sets the micro-modulus)");
+    else
+      error->all(FLERR, "pair_coeff (pdem/pmb): unknown keyword '{}' (known: E rho s0 G0 yield)", key);
+  }
+  if (given(s0) && given(g0))
+    error->all(FLERR, "pair_coeff (pdem/pmb): give the critical stretch s0 or the fracture energy G0, not both");
+  if (given(yield) && given(s0) && yield >= s0)
+    error->all(FLERR, "pair_coeff (pdem/pmb): yield stretch {} must be below the critical stretch s0 {}", yield, s0);
+
+  bool covers_diagonal = false;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) covers_diagonal |= (i == j);
+  if (given(rho) && !covers_diagonal)
+    error->all(FLERR, "pair_coeff (pdem/pmb): rho is a property of one type; give it with pair_coeff I I");
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      if (i == j) {
+        if (!given(youngs) || !(given(rho) || given(density[i])) || !(given(s0) || given(g0)))
+          error->all(FLERR, "pair_coeff (pdem/pmb) for type {0} {0} needs E, rho and one of s0 or G0, e.g. "
+                            "'pair_coeff {0} {0} E 22.35e9 rho 2200 s0 5e-4'", i);
+        if (given(rho)) density[i] = rho;
+      }
+      youngs_in[i][j] = youngs;
+      crit_stretch_in[i][j] = s0;
+      fracture_energy_in[i][j] = g0;
+      yield_in[i][j] = yield;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair matched");
+}
+
+// Fills the derived constants of pair (i,j). Unset entries of an interface are averaged from the
+// two types: E and G0 arithmetically (then c and s0 follow from them), yield at the weaker type.
+void PairPMB::derive_pair(int i, int j)
+{
+  auto type_g0 = [&](int t) {
+    return given(fracture_energy_in[t][t])
+        ? fracture_energy_in[t][t]
+        : laws::fracture_energy_from_critical_stretch(crit_stretch_in[t][t], youngs_in[t][t], horizon);
+  };
+  double youngs = youngs_in[i][j];
+  if (i != j && !given(youngs)) youngs = 0.5 * (youngs_in[i][i] + youngs_in[j][j]);
+
+  double s0 = crit_stretch_in[i][j];
+  if (!given(s0)) {
+    double g0 = fracture_energy_in[i][j];
+    if (!given(g0)) g0 = (i == j) ? type_g0(i) : 0.5 * (type_g0(i) + type_g0(j));
+    s0 = laws::critical_stretch_from_fracture_energy(g0, youngs, horizon);
+  }
+  double yield = yield_in[i][j];
+  if (!given(yield) && i != j) {
+    const double yi = given(yield_in[i][i]) ? yield_in[i][i] : unbounded;
+    const double yj = given(yield_in[j][j]) ? yield_in[j][j] : unbounded;
+    yield = std::min(yi, yj);
+  }
+  if (!given(yield)) yield = unbounded;
+  if (yield >= s0) yield = unbounded;    // a bond that breaks before it yields is elastic
+
+  micromodulus[i][j] = micromodulus[j][i] = laws::micromodulus(youngs, horizon);
+  crit_stretch[i][j] = crit_stretch[j][i] = s0;
+  yield_stretch[i][j] = yield_stretch[j][i] = yield;
+}
+
+double PairPMB::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0 && !(setflag[i][i] && setflag[j][j]))
+    error->all(FLERR, "All pair coeffs are not set (pdem/pmb types {} and {})", i, j);
+  derive_pair(i, j);
+  // No neighbor-list cutoff: bonds are looped from the families, not from a neighbor list.
+  return 0.0;
+}
+
+double PairPMB::lattice_spacing_max() const
+{
+  double local = 0.0;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (setflag[type[i]][type[i]] && atom->vfrac[i] > 0.0) local = std::max(local, std::cbrt(atom->vfrac[i]));
+  double global = 0.0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, world);
+  return global;
+}
+
+void PairPMB::init_style()
+{
+  if (!atom->rmass_flag || !atom->vfrac_flag)
+    error->all(FLERR, "Pair style pdem/pmb needs per-atom mass and volume: use 'atom_style peri' or "
+                      "'atom_style hybrid sphere peri'");
+  if (atom->map_style == Atom::MAP_NONE)
+    error->all(FLERR, "Pair style pdem/pmb needs an atom map: add 'atom_modify map array' before the box is "
+                      "created");
+
+  any_plastic = false;
+  max_crit_stretch = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] || (setflag[i][i] && setflag[j][j])) {
+        derive_pair(i, j);
+        any_plastic |= std::isfinite(yield_stretch[i][j]);
+        max_crit_stretch = std::max(max_crit_stretch, crit_stretch[i][j]);
+      }
+
+  bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(bonds_fix_id));
+  if (!bonds && families_built)
+    error->all(FLERR, "Pair pdem/pmb: its bond storage fix {} was deleted (unfix or plugin unload); the bond "
+                      "families and their broken bonds are lost and cannot be rebuilt. Define the pair style "
+                      "anew to start from the current configuration", bonds_fix_id);
+  if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(bonds_fix_id) + " all PDEM/BONDS"));
+  if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", bonds_fix_id);
+  if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
+
+  // Ghosts must reach every partner of a local point until the next reneighbouring: the longest
+  // intact bond plus the skin (each of two atoms may move skin/2 before a rebuild is forced).
+  const double family_reach = horizon + (partial_volume ? 0.5 * lattice_spacing_max() : 0.0);
+  const double ghost_cut = family_reach * (1.0 + max_crit_stretch) + neighbor->skin;
+  if (comm->cutghostuser < ghost_cut) {
+    comm->cutghostuser = ghost_cut;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "pair pdem/pmb: ghost cutoff set to {:.6g} (horizon {:.6g} + bond reach + skin)\n",
+                     ghost_cut, horizon);
+  }
+}
+
+void PairPMB::setup()
+{
+  check_masses();
+  if (!bonds->built) build_families();
+  families_built = true;
+  list_stale = true;
+  nbroken = 0;
+}
+
+void PairPMB::check_masses()
+{
+  const int *type = atom->type;
+  const double *rmass = atom->rmass, *vfrac = atom->vfrac;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int t = type[i];
+    if (!setflag[t][t]) continue;
+    if (!(vfrac[i] > 0.0))
+      error->one(FLERR, "Pair pdem/pmb: atom {} of type {} has volume {}; set PD point volumes with "
+                        "'set type {} volume <V>'", atom->tag[i], t, vfrac[i], t);
+    const double expected = density[t] * vfrac[i];
+    if (std::fabs(rmass[i] - expected) > mass_tolerance * expected)
+      error->one(FLERR, "Pair pdem/pmb: atom {} of type {} has mass {} but rho*volume = {}*{} = {}; PD points "
+                        "carry real masses: use 'set type {} mass {}' (set density would give a sphere's mass)",
+                 atom->tag[i], t, rmass[i], density[t], vfrac[i], expected, t, expected);
+  }
+}
+
+// Families from the reference (current) configuration, once: every PD point j within the
+// horizon (plus half a cell with partial volumes) of a local PD point i, via a cell list over
+// local and ghost atoms. Partners are sorted by atom ID so a bond's mirror is found by bisection.
+void PairPMB::build_families()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  double **x = atom->x;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const double *vfrac = atom->vfrac;
+  const double dx_max = lattice_spacing_max();
+  const double reach = horizon + (partial_volume ? 0.5 * dx_max : 0.0);
+
+  std::vector<int> pd;
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (int i = 0; i < nall; i++) {
+    if (!setflag[type[i]][type[i]]) continue;
+    pd.push_back(i);
+    for (int d = 0; d < 3; d++) lo[d] = std::min(lo[d], x[i][d]), hi[d] = std::max(hi[d], x[i][d]);
+  }
+  // Cells no smaller than the reach; coarser if a sparse box would need too many cells.
+  double cell = reach;
+  int ncell[3];
+  for (;;) {
+    double total = 1.0;
+    for (int d = 0; d < 3; d++) {
+      ncell[d] = pd.empty() ? 1 : static_cast<int>((hi[d] - lo[d]) / cell) + 1;
+      total *= ncell[d];
+    }
+    if (total <= 8.0 * pd.size() + 64.0) break;
+    cell *= 2.0;
+  }
+  auto cell_of = [&](const double *p, int d) {
+    return std::min(ncell[d] - 1, std::max(0, static_cast<int>((p[d] - lo[d]) / cell)));
+  };
+  const int ncells = ncell[0] * ncell[1] * ncell[2];
+  std::vector<int> head(ncells, -1), next(nall, -1);
+  for (int i : pd) {
+    const int c = (cell_of(x[i], 2) * ncell[1] + cell_of(x[i], 1)) * ncell[0] + cell_of(x[i], 0);
+    next[i] = head[c];
+    head[c] = i;
+  }
+
+  std::vector<std::vector<std::pair<tagint, double>>> family(nlocal);
+  int widest = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!setflag[type[i]][type[i]]) continue;
+    const int c[3] = {cell_of(x[i], 0), cell_of(x[i], 1), cell_of(x[i], 2)};
+    const double dx_i = std::cbrt(vfrac[i]);
+    auto &fam = family[i];
+    for (int cz = std::max(0, c[2] - 1); cz <= std::min(ncell[2] - 1, c[2] + 1); cz++)
+      for (int cy = std::max(0, c[1] - 1); cy <= std::min(ncell[1] - 1, c[1] + 1); cy++)
+        for (int cx = std::max(0, c[0] - 1); cx <= std::min(ncell[0] - 1, c[0] + 1); cx++)
+          for (int j = head[(cz * ncell[1] + cy) * ncell[0] + cx]; j >= 0; j = next[j]) {
+            if (j == i) continue;
+            const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+            const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            if (r == 0.0)
+              error->one(FLERR, "Pair pdem/pmb: PD points {} and {} coincide", tag[i], tag[j]);
+            const double spacing = 0.5 * (dx_i + std::cbrt(vfrac[j]));
+            const double beta = partial_volume ? laws::partial_volume_factor(r, horizon, spacing)
+                                               : (r <= horizon ? 1.0 : 0.0);
+            if (beta <= 0.0) continue;
+            if (tag[j] == tag[i])
+              error->one(FLERR, "Pair pdem/pmb: atom {} is in its own horizon through a periodic image; "
+                                "the periodic box must be longer than twice the horizon", tag[i]);
+            fam.emplace_back(tag[j], r);
+          }
+    std::sort(fam.begin(), fam.end());
+    for (size_t p = 1; p < fam.size(); p++)
+      if (fam[p].first == fam[p - 1].first)
+        error->one(FLERR, "Pair pdem/pmb: atom {} meets atom {} twice through periodic images; the periodic "
+                          "box must be longer than twice the horizon", tag[i], fam[p].first);
+    widest = std::max(widest, static_cast<int>(fam.size()));
+  }
+  int width = 0;
+  MPI_Allreduce(&widest, &width, 1, MPI_INT, MPI_MAX, world);
+  if (width >= ghost_slot)
+    error->all(FLERR, "Pair pdem/pmb: a family of {} bonds is too large (horizon / spacing too big)", width);
+  bonds->set_width(std::max(width, 1), any_plastic);
+
+  for (int i = 0; i < nlocal; i++) {
+    const auto &fam = family[i];
+    bonds->npartner[i] = static_cast<int>(fam.size());
+    bonds->broken_volume[i] = 0.0;
+    bonds->family_volume[i] = 0.0;
+    for (size_t p = 0; p < fam.size(); p++) {
+      bonds->partner[i][p] = fam[p].first;
+      bonds->ref_length[i][p] = fam[p].second;
+      bonds->broken[i][p] = 0;
+      if (bonds->has_plastic_set) bonds->plastic_set[i][p] = 0.0;
+    }
+  }
+  // Family volumes need the partners' volumes: take them from the bond list once it exists.
+  bonds->built = true;
+  compile_bond_list();
+  for (int i = 0; i < nlocal; i++) bonds->family_volume[i] = 0.0;
+  const double *v = vfrac;
+  for (int i = 0; i < nlocal; i++) {
+    const int ti = type[i];
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      const ListedBond &bond = bond_list[b];
+      const double beta_vv = bond.stiffness / micromodulus[ti][type[bond.j]];    // beta V_i V_j
+      bonds->family_volume[i] += beta_vv / v[i];
+      if (bond.slot_j != ghost_slot) bonds->family_volume[bond.j] += beta_vv / v[bond.j];
+    }
+  }
+
+  bigint nb_local = 0, nb = 0;
+  for (int i = 0; i < nlocal; i++) nb_local += bonds->npartner[i];
+  MPI_Allreduce(&nb_local, &nb, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "pair pdem/pmb: built {} bonds ({} per point at most), horizon {:.6g}\n", nb / 2,
+                   width, horizon);
+}
+
+// Flat list of the intact bonds, grouped by local atom i. A bond between two local points is
+// listed once (from its lower local index) and acts on both; a bond to a ghost is listed by each
+// rank that owns one end, and acts on the local end only, so no reverse communication is needed.
+void PairPMB::compile_bond_list()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const double *vfrac = atom->vfrac;
+  std::vector<double> spacing;
+  if (partial_volume) {
+    spacing.resize(nall);
+    for (int i = 0; i < nall; i++) spacing[i] = std::cbrt(vfrac[i]);
+  }
+
+  bond_list.clear();
+  first_bond.assign(nlocal + 1, 0);
+  for (int i = 0; i < nlocal; i++) {
+    first_bond[i] = static_cast<int>(bond_list.size());
+    const int n = bonds->npartner[i];
+    const int ti = type[i];
+    for (int p = 0; p < n; p++) {
+      if (bonds->broken[i][p]) continue;
+      const int mapped = atom->map(bonds->partner[i][p]);
+      if (mapped < 0)
+        error->one(FLERR, "Pair pdem/pmb: bond partner {} of atom {} is not within the ghost cutoff {} on "
+                          "this rank; an intact bond has grown beyond it",
+                   bonds->partner[i][p], tag[i], comm->cutghostuser);
+      const int j = domain->closest_image(i, mapped);
+      if (j < nlocal && j < i) continue;    // listed from j's side
+      ListedBond bond;
+      bond.j = j;
+      bond.slot_i = static_cast<std::uint16_t>(p);
+      bond.slot_j = ghost_slot;
+      if (j < nlocal) {
+        const int mirror = bonds->find_partner(j, tag[i]);
+        if (mirror < 0)
+          error->one(FLERR, "Pair pdem/pmb: bond {}-{} is missing from the family of atom {}", tag[i], tag[j],
+                     tag[j]);
+        bond.slot_j = static_cast<std::uint16_t>(mirror);
+      }
+      const double r0 = bonds->ref_length[i][p];
+      const double beta = partial_volume
+          ? laws::partial_volume_factor(r0, horizon, 0.5 * (spacing[i] + spacing[j]))
+          : 1.0;
+      bond.ref_length = r0;
+      bond.stiffness = micromodulus[ti][type[j]] * beta * vfrac[i] * vfrac[j];
+      bond.crit_stretch = crit_stretch[ti][type[j]];
+      bond_list.push_back(bond);
+    }
+  }
+  first_bond[nlocal] = static_cast<int>(bond_list.size());
+  listed_tags.assign(tag, tag + nlocal);
+  listed_images.assign(atom->image, atom->image + nlocal);
+  list_stale = false;
+}
+
+// After a reneighbouring that moved no local atom (same IDs in the same slots, no periodic
+// wrap), only ghost indices changed: re-resolve those. Returns false if a full compile is needed.
+bool PairPMB::refresh_ghost_partners()
+{
+  const int nlocal = atom->nlocal;
+  if (static_cast<int>(listed_tags.size()) != nlocal) return false;
+  if (!std::equal(listed_tags.begin(), listed_tags.end(), atom->tag)) return false;
+  if (!std::equal(listed_images.begin(), listed_images.end(), atom->image)) return false;
+  for (int i = 0; i < nlocal; i++) {
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      ListedBond &bond = bond_list[b];
+      if (bond.slot_j != ghost_slot) continue;
+      const int mapped = atom->map(bonds->partner[i][bond.slot_i]);
+      if (mapped < 0) return false;
+      const int j = domain->closest_image(i, mapped);
+      if (j < nlocal) return false;
+      bond.j = j;
+    }
+  }
+  return true;
+}
+
+void PairPMB::break_bond(int i, ListedBond &bond)
+{
+  const int j = bond.j;
+  const double beta_vv = bond.stiffness / micromodulus[atom->type[i]][atom->type[j]];
+  bonds->broken[i][bond.slot_i] = 1;
+  bonds->broken_volume[i] += beta_vv / atom->vfrac[i];
+  if (bond.slot_j != ghost_slot) {
+    bonds->broken[j][bond.slot_j] = 1;
+    bonds->broken_volume[j] += beta_vv / atom->vfrac[j];
+  }
+  // Count each bond once globally: by its local-local listing, or by the lower-ID end.
+  if (bond.slot_j != ghost_slot || atom->tag[i] < atom->tag[j]) nbroken++;
+  bond.stiffness = 0.0;
+  bond.crit_stretch = unbounded;
+}
+
+template <bool EV, bool PLASTIC> void PairPMB::eval()
+{
+  double **x = atom->x, **f = atom->f;
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  double **plastic_set = bonds->plastic_set;
+  ListedBond *list = bond_list.data();
+
+  for (int i = 0; i < nlocal; i++) {
+    const int end = first_bond[i + 1];
+    if (first_bond[i] == end) continue;
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    for (int b = first_bond[i]; b < end; b++) {
+      ListedBond &bond = list[b];
+      const int j = bond.j;
+      const double dx = x[j][0] - xi, dy = x[j][1] - yi, dz = x[j][2] - zi;
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double s = laws::stretch(r, bond.ref_length);
+      if (laws::bond_breaks(s, bond.crit_stretch)) {
+        if (bond.stiffness != 0.0) break_bond(i, bond);
+        continue;
+      }
+      double s_el = s;
+      if (PLASTIC) {
+        const double yield = yield_stretch[type[i]][type[j]];
+        double set = plastic_set[i][bond.slot_i];
+        s_el = laws::elastic_stretch_with_yield(s, yield, set);
+        plastic_set[i][bond.slot_i] = set;
+        if (bond.slot_j != ghost_slot) plastic_set[j][bond.slot_j] = set;
+      }
+      const double fr = laws::bond_force(bond.stiffness, s_el) / r;    // force on i per unit of (x_j - x_i)
+      fxi += fr * dx;
+      fyi += fr * dy;
+      fzi += fr * dz;
+      const bool local_pair = bond.slot_j != ghost_slot;
+      if (local_pair) {
+        f[j][0] -= fr * dx;
+        f[j][1] -= fr * dy;
+        f[j][2] -= fr * dz;
+      }
+      if (EV) {
+        // A ghost-listed bond is also evaluated by the partner's rank: each tallies half.
+        const double share = local_pair ? 1.0 : 0.5;
+        if (eflag_either) {
+          const double w = laws::bond_energy(bond.stiffness, s_el, bond.ref_length);
+          if (eflag_global) eng_vdwl += share * w;
+          if (eflag_atom) {
+            eatom[i] += 0.5 * w;
+            if (local_pair) eatom[j] += 0.5 * w;
+          }
+        }
+        if (vflag_either) {
+          const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz,
+                               -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
+          if (vflag_global)
+            for (int k = 0; k < 6; k++) virial[k] += share * v[k];
+          if (vflag_atom) {
+            for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
+            if (local_pair)
+              for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
+          }
+        }
+      }
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+  }
+}
+
+void PairPMB::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (!bonds || !bonds->built)
+    error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", bonds_fix_id);
+  if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
+
+  const bool ev = eflag_either || vflag_either;
+  if (ev) {
+    if (any_plastic) eval<true, true>();
+    else eval<true, false>();
+  } else {
+    if (any_plastic) eval<false, true>();
+    else eval<false, false>();
+  }
+}
+
+void PairPMB::write_restart_settings(FILE *fp)
+{
+  fwrite(&horizon, sizeof(double), 1, fp);
+  int pv = partial_volume ? 1 : 0;
+  fwrite(&pv, sizeof(int), 1, fp);
+}
+
+void PairPMB::read_restart_settings(FILE *fp)
+{
+  int pv = 1;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &horizon, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &pv, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&horizon, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&pv, 1, MPI_INT, 0, world);
+  partial_volume = pv != 0;
+}
+
+void PairPMB::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) fwrite(&density[i], sizeof(double), 1, fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (!setflag[i][j]) continue;
+      const double values[4] = {youngs_in[i][j], crit_stretch_in[i][j], fracture_energy_in[i][j], yield_in[i][j]};
+      fwrite(values, sizeof(double), 4, fp);
+    }
+}
+
+void PairPMB::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    if (me == 0) utils::sfread(FLERR, &density[i], sizeof(double), 1, fp, nullptr, error);
+    MPI_Bcast(&density[i], 1, MPI_DOUBLE, 0, world);
+  }
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      double values[4];
+      if (me == 0) utils::sfread(FLERR, values, sizeof(double), 4, fp, nullptr, error);
+      MPI_Bcast(values, 4, MPI_DOUBLE, 0, world);
+      youngs_in[i][j] = values[0];
+      crit_stretch_in[i][j] = values[1];
+      fracture_energy_in[i][j] = values[2];
+      yield_in[i][j] = values[3];
+    }
+}
+
+double PairPMB::memory_usage()
+{
+  return Pair::memory_usage() + bond_list.capacity() * sizeof(ListedBond) +
+      first_bond.capacity() * sizeof(int) + listed_tags.capacity() * sizeof(tagint) +
+      listed_images.capacity() * sizeof(imageint);
+}
+
+void *PairPMB::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "horizon") == 0) return &horizon;
+  return nullptr;
+}
+
+}    // namespace PDEM

@@ -1,0 +1,90 @@
+// pair_style pdem/pmb: bond-based PMB peridynamics with real forces and masses, damage and an
+// optional elastic-perfectly-plastic bond. The physics of one bond is in laws/pmb.h; this class
+// owns the bond list and the LAMMPS glue. Doc: doc/pair_pdem_pmb.md.
+#ifndef PDEM_PAIR_PMB_H
+#define PDEM_PAIR_PMB_H
+
+#include "pair.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace PDEM {
+
+class FixBonds;
+
+class PairPMB : public LAMMPS_NS::Pair {
+ public:
+  explicit PairPMB(LAMMPS_NS::LAMMPS *);
+  ~PairPMB() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void setup() override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double memory_usage() override;
+  void *extract(const char *, int &) override;
+
+  FixBonds *bond_storage() const { return bonds; }
+  // Bonds broken on this rank since the run began (each counted once, by its owner).
+  LAMMPS_NS::bigint bonds_broken() const { return nbroken; }
+  // Bonds this rank evaluates per step (a bond between two local points counts once).
+  LAMMPS_NS::bigint bonds_evaluated() const { return static_cast<LAMMPS_NS::bigint>(bond_list.size()); }
+
+  static constexpr const char *bonds_fix_id = "PDEM_BONDS";
+
+ private:
+  // One intact bond as the force loop sees it; rebuilt when atoms migrate or are sorted.
+  struct ListedBond {
+    int j;                    // partner, local or ghost index
+    std::uint16_t slot_i;     // position of j in i's family
+    std::uint16_t slot_j;     // position of i in j's family, or ghost_slot when j is a ghost
+    double ref_length;        // xi
+    double stiffness;         // c_ij beta V_i V_j (0 once broken)
+    double crit_stretch;      // s0_ij (infinite once broken)
+  };
+  static constexpr std::uint16_t ghost_slot = 0xFFFF;
+
+  double horizon = 0.0;
+  bool partial_volume = true;
+
+  // Deck input per type pair; NaN = not given (then mixed from the two types).
+  double *density = nullptr;           // per type
+  double **youngs_in = nullptr;
+  double **crit_stretch_in = nullptr;
+  double **fracture_energy_in = nullptr;
+  double **yield_in = nullptr;
+  // Derived per type pair in init_one().
+  double **micromodulus = nullptr, **crit_stretch = nullptr, **yield_stretch = nullptr;
+  bool any_plastic = false;
+  double max_crit_stretch = 0.0;
+
+  FixBonds *bonds = nullptr;
+  std::vector<ListedBond> bond_list;
+  std::vector<int> first_bond;                  // CSR offsets into bond_list, per local atom
+  std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
+  std::vector<LAMMPS_NS::imageint> listed_images;
+  bool list_stale = true;
+  bool families_built = false;    // this pair style has used families (they must not vanish)
+  LAMMPS_NS::bigint nbroken = 0;
+
+  void allocate();
+  void derive_pair(int i, int j);
+  void check_masses();
+  void build_families();
+  void compile_bond_list();
+  bool refresh_ghost_partners();
+  double lattice_spacing_max() const;
+  void break_bond(int i, ListedBond &bond);
+  template <bool EV, bool PLASTIC> void eval();
+};
+
+}    // namespace PDEM
+
+#endif

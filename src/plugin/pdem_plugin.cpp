@@ -1,0 +1,77 @@
+// Entry point of pdemplugin.so: refuses a foreign LAMMPS version, then registers every PDEM style.
+#include "plugin_abi.h"
+
+#include "lammps.h"
+#include "error.h"
+#include "utils.h"
+
+#include "pd/compute_pdem_damage_atom.h"
+#include "pd/fix_pdem_bonds.h"
+#include "pd/pair_pdem_pmb.h"
+
+#include <string>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+void *create_pair_pmb(void *lmp) { return new PDEM::PairPMB(static_cast<LAMMPS *>(lmp)); }
+
+void *create_fix_bonds(void *lmp, int narg, char **arg)
+{
+  return new PDEM::FixBonds(static_cast<LAMMPS *>(lmp), narg, arg);
+}
+
+void *create_compute_damage(void *lmp, int narg, char **arg)
+{
+  return new PDEM::ComputeDamageAtom(static_cast<LAMMPS *>(lmp), narg, arg);
+}
+
+struct StyleEntry {
+  const char *style;
+  const char *name;
+  const char *info;
+  pdem_creator_lmp *create_lmp;
+  pdem_creator_args *create_args;
+};
+
+const StyleEntry pdem_styles[] = {
+    {"pair", "pdem/pmb", "PDEM bond-based PMB peridynamics with damage", create_pair_pmb, nullptr},
+    {"fix", "PDEM/BONDS", "PDEM bond families (internal, created by pair pdem/pmb)", nullptr,
+     create_fix_bonds},
+    {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create_compute_damage},
+};
+
+}    // namespace
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  auto *host = static_cast<LAMMPS *>(lmp);
+  const int host_version = lammps_version(lmp);
+
+  // Class layouts change between LAMMPS versions; LAMMPS itself only logs a mismatch.
+  if (host_version != PDEM_HOST_NUM_VERSION)
+    host->error->all(FLERR,
+                     "PDEM {} was compiled for LAMMPS {} (version id {}) but this LAMMPS is version "
+                     "id {}: class layouts differ between versions, so PDEM refuses to load. "
+                     "Rebuild PDEM against this LAMMPS (README.md, 'Using your own LAMMPS')",
+                     PDEM_VERSION, PDEM_HOST_VERSION_STRING, PDEM_HOST_NUM_VERSION, host_version);
+
+  auto register_style = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+  for (const auto &entry : pdem_styles) {
+    lammpsplugin_t plugin{};
+    plugin.version = host->version;
+    plugin.style = entry.style;
+    plugin.name = entry.name;
+    plugin.info = entry.info;
+    plugin.author = "PDEM developers";
+    if (entry.create_lmp)
+      plugin.creator.v1 = entry.create_lmp;
+    else
+      plugin.creator.v2 = entry.create_args;
+    plugin.handle = handle;
+    register_style(&plugin, lmp);
+  }
+  utils::logmesg(host, "PDEM {} (hybrid peridynamics-DEM) loaded, built for LAMMPS {}\n", PDEM_VERSION,
+                 PDEM_HOST_VERSION_STRING);
+}

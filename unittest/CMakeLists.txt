@@ -1,0 +1,49 @@
+# GoogleTest suite. laws/: pure physics, no LAMMPS. styles/: LAMMPS through its library interface.
+find_package(GTest REQUIRED)
+
+# Pure-law tests link nothing of LAMMPS.
+file(GLOB PDEM_LAW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laws/test_*.cpp)
+if(PDEM_LAW_TESTS)
+  add_executable(test_laws ${PDEM_LAW_TESTS})
+  target_link_libraries(test_laws PRIVATE pdem_laws GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(test_laws DISCOVERY_MODE PRE_TEST)
+endif()
+
+# A copy of the plugin that claims another LAMMPS version, to prove the refusal. Its name does not
+# end in plugin.so, so LAMMPS_PLUGIN_PATH never auto-loads it.
+pdem_add_plugin(pdem_wrong_version pdem-wrong-version 20000101)
+
+add_library(pdem_harness STATIC harness/lammps_session.cpp)
+target_include_directories(pdem_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
+target_link_libraries(pdem_harness PUBLIC pdem_host GTest::gtest "${LAMMPS_LIBRARY}" "${PDEM_MPI_LIBRARY}")
+target_compile_definitions(pdem_harness PUBLIC LAMMPS_LIB_MPI
+  PDEM_PLUGIN_FILE="$<TARGET_FILE:pdemplugin>"
+  PDEM_WRONG_VERSION_PLUGIN_FILE="$<TARGET_FILE:pdem_wrong_version>"
+  PDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+get_filename_component(PDEM_LAMMPS_LIBDIR "${LAMMPS_LIBRARY}" DIRECTORY)
+get_filename_component(PDEM_MPI_LIBDIR "${PDEM_MPI_LIBRARY}" DIRECTORY)
+set(PDEM_TEST_RPATH "${PDEM_LAMMPS_LIBDIR};${PDEM_MPI_LIBDIR}")
+
+# pdem_style_test(<name> <sources> [NP n]): one executable; run serially, and under mpirun -np n.
+function(pdem_style_test name)
+  cmake_parse_arguments(T "" "NP" "" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS} harness/test_main.cpp)
+  target_link_libraries(${name} PRIVATE pdem_harness pdem_laws)
+  set_target_properties(${name} PROPERTIES BUILD_RPATH "${PDEM_TEST_RPATH}")
+  add_dependencies(${name} pdemplugin pdem_wrong_version)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  if(T_NP)
+    add_test(NAME ${name}_np${T_NP} COMMAND "${PDEM_MPIEXEC}" -np ${T_NP} $<TARGET_FILE:${name}>)
+    set_tests_properties(${name}_np${T_NP} PROPERTIES TIMEOUT 600 PROCESSORS ${T_NP})
+  endif()
+endfunction()
+
+pdem_style_test(test_plugin styles/test_plugin.cpp)
+pdem_style_test(test_plugin_refusal styles/test_plugin_refusal.cpp)
+pdem_style_test(test_pair_pmb styles/test_pair_pmb.cpp NP 2)
+
+# The launcher and the headline deck, as a user runs them.
+add_test(NAME launcher_missing_plugin
+  COMMAND ${CMAKE_COMMAND} -E env PDEM_BUILD_DIR=${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR}/unittest/decks/launcher_missing_plugin.sh ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,110 @@
+#include "lammps_session.h"
+
+#include "library.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace PDEM::test {
+
+LammpsSession::LammpsSession(const std::string &plugin, MPI_Comm comm)
+{
+  MPI_Comm_rank(comm, &me);
+  MPI_Comm_size(comm, &np);
+  const char *verbose = std::getenv("PDEM_TEST_VERBOSE");
+  const bool show = verbose && std::string(verbose) == "1";
+  std::vector<std::string> args = {"pdem-test", "-log", "none", "-nocite"};
+  if (!show) args.insert(args.end(), {"-screen", "none"});
+  std::vector<char *> argv;
+  for (auto &a : args) argv.push_back(a.data());
+  lmp = lammps_open(static_cast<int>(argv.size()), argv.data(), comm, nullptr);
+  if (!lmp) {
+    ADD_FAILURE() << "lammps_open failed";
+    return;
+  }
+  if (!plugin.empty()) run("plugin load " + plugin);
+}
+
+LammpsSession::~LammpsSession()
+{
+  if (lmp) lammps_close(lmp);
+}
+
+std::string LammpsSession::last_error()
+{
+  if (!lammps_has_error(lmp)) return "";
+  char buffer[4096];
+  lammps_get_last_error_message(lmp, buffer, sizeof(buffer));
+  return buffer;
+}
+
+void LammpsSession::run(const std::string &commands)
+{
+  std::istringstream in(commands);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    lammps_command(lmp, line.c_str());
+    const std::string err = last_error();
+    if (!err.empty()) {
+      ADD_FAILURE() << "LAMMPS command failed: " << line << "\n  " << err;
+      return;
+    }
+  }
+}
+
+std::string LammpsSession::error_of(const std::string &commands)
+{
+  std::istringstream in(commands);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    lammps_command(lmp, line.c_str());
+    const std::string err = last_error();
+    if (!err.empty()) return err;
+  }
+  return "";
+}
+
+double LammpsSession::thermo(const std::string &keyword) { return lammps_get_thermo(lmp, keyword.c_str()); }
+
+double LammpsSession::global_compute(const std::string &id)
+{
+  auto *value = static_cast<double *>(lammps_extract_compute(lmp, id.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR));
+  return value ? *value : NAN;
+}
+
+double LammpsSession::equal_variable(const std::string &name)
+{
+  auto *value = static_cast<double *>(lammps_extract_variable(lmp, name.c_str(), nullptr));
+  if (!value) return NAN;
+  const double v = *value;
+  lammps_free(value);
+  return v;
+}
+
+int LammpsSession::natoms() { return static_cast<int>(lammps_get_natoms(lmp)); }
+
+std::vector<double> LammpsSession::gather(const std::string &name, int count)
+{
+  std::vector<double> data(static_cast<size_t>(natoms()) * count, NAN);
+  lammps_gather(lmp, name.c_str(), 1, count, data.data());
+  return data;
+}
+
+std::string scratch_path(const std::string &file)
+{
+  const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "pdem-tests" /
+      (std::string(info->test_suite_name()) + "." + info->name() + ".np" + std::to_string(np));
+  std::filesystem::create_directories(dir);
+  return (dir / file).string();
+}
+
+}    // namespace PDEM::test
