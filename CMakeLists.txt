@@ -40,7 +40,8 @@ function(pdem_add_plugin target output host_num_version)
     PDEM_VERSION="${PROJECT_VERSION}"
     PDEM_HOST_NUM_VERSION=${host_num_version}
     PDEM_HOST_VERSION_STRING="${LAMMPS_VERSION_STRING}")
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  # No FMA contraction: pair forces rely on mirrored evaluations being bitwise opposite.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
   # No link against liblammps: its symbols resolve when LAMMPS dlopens the plugin.
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME "${output}" SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -30,9 +30,14 @@
 // call from j's side (n → −n, i ↔ j swapped, history → −history) yields bitwise negated forces
 // and history: only commutative sums (a+b == b+a), products with negated factors, and the same
 // operation order on both sides; IEEE round-to-nearest is symmetric under negation.  Keep it so
-// when editing: never write, e.g., v_i − v_j in one place and −v_j + v_i in another.  (FMA
-// contraction, -ffp-contract=fast, keeps the property too, as long as both calls go through the
-// same compiled code.)
+// when editing: never write, e.g., v_i − v_j in one place and −v_j + v_i in another.
+// FMA contraction (GCC's default -ffp-contract=fast outside strict ISO mode, with an FMA-capable
+// -march) turns a*b + c*d into fma(a, b, c*d), which is NOT commutative: a sum of two products
+// whose roles swap between i and j must go through symmetric_sum_of_products().  Expressions in
+// which only signs flip (fma(−a, b, −c) = −fma(a, b, c)) are safe.  With contraction on, the two
+// evaluations must also run through the same compiled code (one loop body): two copies inlined
+// side by side can be contracted differently.  -ffp-contract=off removes both caveats.  The unit
+// test checks the property; it passes with -O2, and with -O3 -march=native.
 // ---------------------------------------------------------------------------------------------
 #pragma once
 
@@ -54,6 +59,16 @@ inline void cross3(const double a[3], const double b[3], double c[3])
 }
 
 inline double norm3(const double a[3]) { return std::sqrt(dot3(a, a)); }
+
+// a x + b y evaluated in an order fixed by the operands, not by which one is "i": swapping
+// (a, x) <-> (b, y) gives the same bits.  Plain a*x + b*y would too, except that with FMA
+// contraction (-ffp-contract=fast, the GCC default for -std=gnu++17 with -march supporting FMA)
+// it becomes fma(a, x, b*y), which is not symmetric; measured to break the mirror test.
+inline double symmetric_sum_of_products(double a, double x, double b, double y)
+{
+  if (a < b || (a == b && x < y)) return a * x + b * y;
+  return b * y + a * x;
+}
 
 // ---- effective properties (physics.md §3) --------------------------------------------------
 // All are symmetric in i, j bitwise: each is built from commutative + and *.
@@ -197,13 +212,15 @@ inline bool sphere_sphere_geometry(const double x_i[3], const double x_j[3], dou
 
 // Relative velocity of i with respect to j at the contact point:
 //   v_rel = (v_i + w_i × (−a_i n)) − (v_j + w_j × (a_j n)) = (v_i − v_j) − (a_i w_i + a_j w_j) × n
-// Written with the commutative sum a_i w_i + a_j w_j so that the call from j's side gives −v_rel.
+// The sum a_i w_i + a_j w_j is formed in an operand-fixed order, so that the call from j's side
+// gives exactly −v_rel even with FMA contraction.
 inline void contact_velocity(const double v_i[3], const double v_j[3], const double w_i[3],
                              const double w_j[3], const double n[3], double a_i, double a_j,
                              double v_rel[3])
 {
-  const double W[3] = {a_i * w_i[0] + a_j * w_j[0], a_i * w_i[1] + a_j * w_j[1],
-                       a_i * w_i[2] + a_j * w_j[2]};
+  const double W[3] = {symmetric_sum_of_products(a_i, w_i[0], a_j, w_j[0]),
+                       symmetric_sum_of_products(a_i, w_i[1], a_j, w_j[1]),
+                       symmetric_sum_of_products(a_i, w_i[2], a_j, w_j[2])};
   double c[3];
   cross3(W, n, c);
   for (int k = 0; k < 3; ++k) v_rel[k] = (v_i[k] - v_j[k]) - c[k];

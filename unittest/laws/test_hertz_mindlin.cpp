@@ -380,6 +380,45 @@ TEST(MindlinTangential, HistoryRotatedIntoNewTangentPlaneKeepsMagnitude)
 // ==========================================================================================
 
 namespace {
+// Both sides are evaluated through ONE out-of-line copy of the code, as in the pair style's loop.
+// Two separately inlined copies in one function can be contracted into FMAs differently (the
+// compiler sees that hj = −hi and shares products between them), which is a property of this
+// test's layout, not of the law; measured with -O3 -march=native.
+template <bool ND, bool TD, bool FR, bool TEN>
+__attribute__((noinline)) PairResult eval_pair(const ContactPair &p, const ContactGeometry &g,
+                                               const double *v_i, const double *v_j,
+                                               const double *w_i, const double *w_j, double dt,
+                                               double *h)
+{
+  return hertz_mindlin_pair<ND, TD, FR, TEN>(p, g, v_i, v_j, w_i, w_j, dt, h);
+}
+
+__attribute__((noinline)) bool eval_epsd(const ContactPair &p, double mu_r, double K_n, double Fn,
+                                         const double *n, const double *w_i, const double *w_j,
+                                         double dt, double *th, double *M)
+{
+  return rolling_resistance_epsd(p, mu_r, K_n, Fn, n, w_i, w_j, dt, th, M);
+}
+
+__attribute__((noinline)) void eval_rconst(const ContactPair &p, double mu_r, double Fn,
+                                           const double *n, const double *w_i, const double *w_j,
+                                           double w_eps, double *M)
+{
+  rolling_resistance_constant(p, mu_r, Fn, n, w_i, w_j, w_eps, M);
+}
+
+__attribute__((noinline)) ContactPair eval_make_pair(const SphereProps &i, const SphereProps &j,
+                                                     double psi_n, double psi_t, double lambda)
+{
+  return make_contact_pair(i, j, psi_n, psi_t, lambda);
+}
+
+__attribute__((noinline)) bool eval_geometry(const double *x_i, const double *x_j, double r_i,
+                                             double r_j, ContactGeometry &g)
+{
+  return sphere_sphere_geometry(x_i, x_j, r_i, r_j, g);
+}
+
 template <bool ND, bool TD, bool FR, bool TEN>
 void check_mirror(std::mt19937_64 &rng, int &n_slid, int &n_tensile)
 {
@@ -391,8 +430,8 @@ void check_mirror(std::mt19937_64 &rng, int &n_slid, int &n_tensile)
   a.m = sphere_mass(1000.0 + 7000.0 * u01(rng), a.r);
   b.m = sphere_mass(1000.0 + 7000.0 * u01(rng), b.r);
   const double psi_n = u01(rng), psi_t = u01(rng), lambda = u01(rng);
-  const ContactPair pij = make_contact_pair(a, b, psi_n, psi_t, lambda);
-  const ContactPair pji = make_contact_pair(b, a, psi_n, psi_t, lambda);
+  const ContactPair pij = eval_make_pair(a, b, psi_n, psi_t, lambda);
+  const ContactPair pji = eval_make_pair(b, a, psi_n, psi_t, lambda);
 
   // positions with an overlap of up to 1 % of the smaller radius, in a random direction
   double dir[3] = {u(rng), u(rng), u(rng)};
@@ -409,10 +448,10 @@ void check_mirror(std::mt19937_64 &rng, int &n_slid, int &n_tensile)
   const double dt = 1e-7 * (0.5 + u01(rng));
 
   ContactGeometry gij, gji;
-  ASSERT_TRUE(sphere_sphere_geometry(xi, xj, a.r, b.r, gij));
-  ASSERT_TRUE(sphere_sphere_geometry(xj, xi, b.r, a.r, gji));
-  const PairResult ri = hertz_mindlin_pair<ND, TD, FR, TEN>(pij, gij, vi, vj, wi, wj, dt, hi);
-  const PairResult rj = hertz_mindlin_pair<ND, TD, FR, TEN>(pji, gji, vj, vi, wj, wi, dt, hj);
+  ASSERT_TRUE(eval_geometry(xi, xj, a.r, b.r, gij));
+  ASSERT_TRUE(eval_geometry(xj, xi, b.r, a.r, gji));
+  const PairResult ri = eval_pair<ND, TD, FR, TEN>(pij, gij, vi, vj, wi, wj, dt, hi);
+  const PairResult rj = eval_pair<ND, TD, FR, TEN>(pji, gji, vj, vi, wj, wi, dt, hj);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(rj.F_i[k], -ri.F_i[k]);  // exact: momentum conservation with two evaluations
     EXPECT_EQ(rj.T_i[k], ri.T_j[k]);   // both sides agree on each sphere's torque
@@ -428,15 +467,15 @@ void check_mirror(std::mt19937_64 &rng, int &n_slid, int &n_tensile)
   const NormalForce nf = hertz_normal<ND, TEN>(pij, gij.D, normal_rate(vi, vj, gij.n));
   double thi[3] = {hs * u(rng), hs * u(rng), hs * u(rng)}, thj[3] = {-thi[0], -thi[1], -thi[2]};
   double Mi[3], Mj[3];
-  const bool ci = rolling_resistance_epsd(pij, 0.1, nf.K_n, std::fabs(nf.F), gij.n, wi, wj, dt, thi, Mi);
-  const bool cj = rolling_resistance_epsd(pji, 0.1, nf.K_n, std::fabs(nf.F), gji.n, wj, wi, dt, thj, Mj);
+  const bool ci = eval_epsd(pij, 0.1, nf.K_n, std::fabs(nf.F), gij.n, wi, wj, dt, thi, Mi);
+  const bool cj = eval_epsd(pji, 0.1, nf.K_n, std::fabs(nf.F), gji.n, wj, wi, dt, thj, Mj);
   EXPECT_EQ(ci, cj);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(Mj[k], -Mi[k]);
     EXPECT_EQ(thj[k], -thi[k]);
   }
-  rolling_resistance_constant(pij, 0.1, std::fabs(nf.F), gij.n, wi, wj, 1.0, Mi);
-  rolling_resistance_constant(pji, 0.1, std::fabs(nf.F), gji.n, wj, wi, 1.0, Mj);
+  eval_rconst(pij, 0.1, std::fabs(nf.F), gij.n, wi, wj, 1.0, Mi);
+  eval_rconst(pji, 0.1, std::fabs(nf.F), gji.n, wj, wi, 1.0, Mj);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(Mj[k], -Mi[k]);
 }
 }  // namespace

@@ -1,7 +1,501 @@
+// pair_style pdem/pmb against formulas that do not come from the code under test.
+// Reference formulas: shared/docs/physics.md section 1 (Silling 2000, Silling & Askari 2005).
 #include "lammps_session.h"
 
 #include <gtest/gtest.h>
 
-using PDEM::test::LammpsSession;
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <algorithm>
+#include <numeric>
+#include <tuple>
+#include <string>
+#include <vector>
 
-TEST(PairPMB, Placeholder) { LammpsSession lmp; }
+using PDEM::test::LammpsSession;
+using PDEM::test::scratch_path;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double E = 22.35e9, rho = 2200.0;    // the stock PERI example material (K = 14.9 GPa)
+
+// c = 12 E / (pi delta^4): bond-based PD with nu = 1/4 (physics.md section 1).
+double micromodulus(double delta) { return 12.0 * E / (pi * std::pow(delta, 4)); }
+
+// A simple cubic block of PD points, nx*ny*nz cells of spacing dx, real masses rho*dx^3.
+std::string block(double dx, int nx, int ny, int nz, const std::string &pair_style,
+                  const std::string &pair_coeff, const std::string &boundary = "s s s", int ntypes = 1)
+{
+  return fmt::format(R"(
+units si
+atom_style peri
+atom_modify map array
+boundary {6}
+lattice sc {0}
+region box block 0 {1} 0 {2} 0 {3}
+create_box {7} box
+create_atoms 1 box
+set group all volume {4}
+set group all mass {5}
+pair_style {8}
+{9}
+)",
+                     dx, nx, ny, nz, dx * dx * dx, rho * dx * dx * dx, boundary, ntypes, pair_style, pair_coeff);
+}
+
+// Two PD points at distance r0 along x, each of volume V.
+std::string two_points(double r0, double V, double delta, const std::string &coeff_extra)
+{
+  return fmt::format(R"(
+units si
+atom_style peri
+atom_modify map array
+boundary s s s
+region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {0} 0 0 units box
+set group all volume {1}
+set group all mass {2}
+pair_style pdem/pmb {3} partial_volume no
+pair_coeff 1 1 E {4} rho {5} {6}
+thermo_style custom step pe
+)",
+                     r0, V, rho * V, delta, E, rho, coeff_extra);
+}
+
+double total(const std::vector<double> &v, int col, int ncol)
+{
+  double s = 0.0;
+  for (size_t k = col; k < v.size(); k += ncol) s += v[k];
+  return s;
+}
+
+}    // namespace
+
+// Force and energy of one bond: f = c s V_i V_j, w = 1/2 c s^2 xi V_i V_j.
+TEST(PairPMB, SingleBondForceAndEnergyMatchTheFormula)
+{
+  const double r0 = 0.001, V = 1e-9, delta = 0.0015, s = 2.0e-4;
+  LammpsSession lmp;
+  lmp.run(two_points(r0, V, delta, "s0 1e-3"));
+  lmp.run("run 0");    // builds the family from this reference configuration
+  EXPECT_NEAR(lmp.thermo("pe"), 0.0, 1e-30);
+  lmp.run(fmt::format("set atom 2 x {}\nrun 0", r0 * (1.0 + s)));
+  const double c = micromodulus(delta);
+  const auto f = lmp.gather("f", 3);
+  // Tolerance: round-off only (a handful of operations on numbers of order 1).
+  EXPECT_NEAR(f[0], c * s * V * V, 1e-12 * c * s * V * V);    // atom 1 pulled towards atom 2 (+x)
+  EXPECT_NEAR(f[3], -c * s * V * V, 1e-12 * c * s * V * V);
+  EXPECT_NEAR(f[1], 0.0, 1e-20);
+  const double w = 0.5 * c * s * s * r0 * V * V;
+  EXPECT_NEAR(lmp.thermo("pe"), w, 1e-9 * w);
+  // Compression pushes the points apart.
+  lmp.run(fmt::format("set atom 2 x {}\nrun 0", r0 * (1.0 - s)));
+  EXPECT_NEAR(lmp.gather("f", 3)[0], -c * s * V * V, 1e-9 * c * s * V * V);
+}
+
+// Forces are minus the gradient of the energy: central differences on a perturbed lattice.
+TEST(PairPMB, ForcesAreMinusTheEnergyGradient)
+{
+  const double dx = 0.001, delta = 3.0001 * dx;
+  LammpsSession lmp;
+  lmp.run(block(dx, 5, 5, 5, fmt::format("pdem/pmb {}", delta),
+                fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho)));
+  lmp.run("thermo_style custom step pe\nrun 0");
+  // A random deformation of about 1% strain, well inside the unbroken range (s0 = 0.5).
+  lmp.run("displace_atoms all random 1e-5 1e-5 1e-5 4711 units box\nrun 0");
+  const auto x = lmp.gather("x", 3);
+  const auto f = lmp.gather("f", 3);
+  const double h = 1e-9;    // 1e-6 dx: truncation error ~h^2 f''' is far below round-off here
+  for (int atom : {1, 31, 63, 125}) {
+    for (int d = 0; d < 3; d++) {
+      const double x0 = x[3 * (atom - 1) + d];
+      const char *coord = d == 0 ? "x" : d == 1 ? "y" : "z";
+      lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 + h));
+      const double ep = lmp.thermo("pe");
+      lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 - h));
+      const double em = lmp.thermo("pe");
+      lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0));
+      const double fd = -(ep - em) / (2.0 * h);
+      const double analytic = f[3 * (atom - 1) + d];
+      // Round-off of the energy difference: ~1e-16 * pe / h relative to forces of order 1e-2 N.
+      EXPECT_NEAR(analytic, fd, 1e-5 * std::fabs(analytic) + 1e-9)
+          << "atom " << atom << " component " << coord;
+    }
+  }
+}
+
+// Linear momentum is conserved to round-off, with bonds breaking; total energy is conserved in
+// an elastic run (velocity Verlet at 1/10 of the Silling-Askari limit).
+TEST(PairPMB, MomentumAndEnergyAreConserved)
+{
+  const double dx = 0.0005, delta = 3.0002 * dx;
+  LammpsSession lmp;
+  lmp.run(block(dx, 8, 8, 8, fmt::format("pdem/pmb {}", delta),
+                fmt::format("pair_coeff 1 1 E {} rho {} s0 0.02", E, rho)));
+  lmp.run(R"(
+velocity all create 1.0 12345 dist gaussian mom yes units box
+fix nve all nve
+compute pe all pe
+compute ke all ke
+thermo_style custom step c_pe c_ke
+thermo_modify norm no
+)");
+  // The velocity command gives 1 K in "si" units (k_B T per dof): tiny speeds. Scale them to
+  // ~1 m/s, so that bonds are strained by ~1e-4 (well below s0) within the run.
+  lmp.run("velocity all scale 1.0e23\ntimestep 1.0e-8\nrun 0");
+  const double e0 = lmp.global_compute("pe") + lmp.global_compute("ke");
+  lmp.run("run 2000");
+  const auto v = lmp.gather("v", 3);
+  const double m = rho * dx * dx * dx;    // every point has the same mass
+  double p[3] = {0, 0, 0}, pscale = 0.0;
+  for (size_t k = 0; k < v.size(); k++) p[k % 3] += m * v[k], pscale += m * std::fabs(v[k]);
+  // Round-off of a sum of N terms over N_steps steps: well below 1e-11 of sum |m v|.
+  for (double pk : p) EXPECT_NEAR(pk, 0.0, 1e-11 * pscale);
+  // Energy: velocity Verlet at dt ~ dt_crit/10 keeps the energy error to ~(omega dt)^2/24 ~ 1e-3.
+  const double e1 = lmp.global_compute("pe") + lmp.global_compute("ke");
+  EXPECT_NEAR(e1, e0, 2e-3 * e0);
+}
+
+// A bond breaks when and only when s > s0, and never heals; damage is the broken volume share.
+TEST(PairPMB, BondBreaksOnlyAboveCriticalStretchAndNeverHeals)
+{
+  const double r0 = 0.001, V = 1e-9, delta = 0.0015, s0 = 1e-3;
+  LammpsSession lmp;
+  lmp.run(two_points(r0, V, delta, fmt::format("s0 {}", s0)));
+  lmp.run("compute dmg all pdem/damage/atom\nrun 0");
+  const double c = micromodulus(delta);
+  // Just below s0 (by 1e-6 relative, far above round-off of the stretch, ~1e-16/s0): intact.
+  lmp.run(fmt::format("set atom 2 x {:.17g}\nrun 0", r0 * (1.0 + s0 * (1.0 - 1e-6))));
+  EXPECT_NEAR(lmp.gather("f", 3)[0], c * s0 * V * V, 1e-5 * c * s0 * V * V);
+  EXPECT_EQ(lmp.gather("c_dmg", 1)[0], 0.0);
+  // Just above: broken, no force, both points fully damaged (their only bond is gone).
+  lmp.run(fmt::format("set atom 2 x {:.17g}\nrun 0", r0 * (1.0 + s0 * (1.0 + 1e-6))));
+  EXPECT_EQ(lmp.gather("f", 3)[0], 0.0);
+  EXPECT_EQ(lmp.gather("c_dmg", 1)[0], 1.0);
+  EXPECT_EQ(lmp.gather("c_dmg", 1)[1], 1.0);
+  // Back to a small stretch: still broken.
+  lmp.run(fmt::format("set atom 2 x {:.17g}\nrun 0", r0 * (1.0 + 0.5 * s0)));
+  EXPECT_EQ(lmp.gather("f", 3)[0], 0.0);
+  EXPECT_EQ(lmp.thermo("pe"), 0.0);
+}
+
+// Pull the top half of a block away: every bond crossing the cut breaks, and the damage of each
+// point equals the share of its family (counted here by brute force) that crossed the cut.
+TEST(PairPMB, DamageIsTheBrokenShareOfTheFamily)
+{
+  const double dx = 0.001, delta = 2.0001 * dx;
+  const int n = 6;
+  LammpsSession lmp;
+  lmp.run(block(dx, n, n, n, fmt::format("pdem/pmb {} partial_volume no", delta),
+                fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)));
+  lmp.run("compute dmg all pdem/damage/atom\nrun 0");
+  const auto x0 = lmp.gather("x", 3);
+  const double cut = 2.5 * dx;    // between lattice planes z = 2 dx and z = 3 dx
+  lmp.run(fmt::format("region top block INF INF INF INF {} INF units box\ngroup top region top\n"
+                      "displace_atoms top move 0 0 {} units box\nrun 0", cut, 0.1 * dx));
+  const auto damage = lmp.gather("c_dmg", 1);
+  const int N = lmp.natoms();
+  for (int i = 0; i < N; i++) {
+    int family = 0, crossing = 0;
+    for (int j = 0; j < N; j++) {
+      if (j == i) continue;
+      double r2 = 0.0;
+      for (int d = 0; d < 3; d++) r2 += std::pow(x0[3 * j + d] - x0[3 * i + d], 2);
+      if (std::sqrt(r2) > delta) continue;
+      family++;
+      crossing += (x0[3 * i + 2] < cut) != (x0[3 * j + 2] < cut);
+    }
+    ASSERT_GT(family, 0);
+    // Equal volumes, no partial volumes: the broken volume share is a count ratio (round-off only).
+    EXPECT_NEAR(damage[i], double(crossing) / family, 1e-12) << "atom " << i + 1;
+  }
+}
+
+// Longitudinal plane wave in a periodic box. Prediction: the linearised bond-based PD dispersion
+// relation on this very lattice (Silling 2000; e.g. Bobaru et al., "Handbook of Peridynamic
+// Modeling", ch. on waves): rho w^2 = sum_j c beta_j V_j (xi_x^2/|xi|^3) (1 - cos(k xi_x)),
+// evaluated here by summing over the lattice family, independently of the pair style. Its long-wave
+// limit is the continuum P-wave speed sqrt((lambda + 2 mu)/rho) = sqrt(1.2 E / rho) (nu = 1/4).
+TEST(PairPMB, PlaneWaveSpeedMatchesThePeridynamicDispersionRelation)
+{
+  const double dx = 0.001, delta = 3.0 * dx;
+  const int nx = 40, ny = 8, nz = 8;    // periodic images need more than twice the reach (3.5 dx)
+  const double L = nx * dx, k = 2.0 * pi / L, amplitude = 1e-7;
+  LammpsSession lmp;
+  lmp.run(block(dx, nx, ny, nz, fmt::format("pdem/pmb {}", delta),
+                fmt::format("pair_coeff 1 1 E {} rho {} s0 0.1", E, rho), "p p p"));
+  lmp.run("fix nve all nve\nrun 0");
+  const auto X = lmp.gather("x", 3);
+
+  // Prediction from the lattice sum with the documented partial-volume factor.
+  const double c = micromodulus(delta), V = dx * dx * dx;
+  double rho_w2 = 0.0;
+  for (int a = -4; a <= 4; a++)
+    for (int b = -4; b <= 4; b++)
+      for (int e = -4; e <= 4; e++) {
+        const double r = dx * std::sqrt(double(a * a + b * b + e * e));
+        if (r == 0.0) continue;
+        const double beta = r <= delta - 0.5 * dx ? 1.0 : r > delta + 0.5 * dx ? 0.0 : (delta + 0.5 * dx - r) / dx;
+        const double xi_x = a * dx;
+        rho_w2 += c * beta * V * (xi_x * xi_x / (r * r * r)) * (1.0 - std::cos(k * xi_x));
+      }
+  const double omega = std::sqrt(rho_w2 / rho), speed_pd = omega / k;
+  const double speed_continuum = std::sqrt(1.2 * E / rho);
+  // The lattice model is within a few percent of the continuum at this resolution.
+  EXPECT_NEAR(speed_pd, speed_continuum, 0.05 * speed_continuum);
+
+  // Standing wave u = A sin(kX) released from rest: the modal amplitude goes as cos(w t).
+  lmp.run(fmt::format("variable ux atom {}*sin({}*x)\ndisplace_atoms all move v_ux 0 0 units box", amplitude, k));
+  const double period = 2.0 * pi / omega, dt = period / 1000.0;
+  lmp.run(fmt::format("timestep {}", dt));
+  auto modal = [&]() {
+    const auto x = lmp.gather("x", 3);
+    double q = 0.0;
+    for (size_t i = 0; i < x.size() / 3; i++) {
+      double u = x[3 * i] - X[3 * i];
+      u -= L * std::round(u / L);
+      q += u * std::sin(k * X[3 * i]);
+    }
+    return q;
+  };
+  std::vector<double> crossings;
+  double q_prev = modal(), t = 0.0;
+  while (t < 1.3 * period) {
+    lmp.run("run 5 pre no post no");
+    const double q = modal();
+    if ((q_prev > 0.0) != (q > 0.0)) crossings.push_back(t + 5 * dt * q_prev / (q_prev - q));
+    q_prev = q;
+    t += 5 * dt;
+  }
+  ASSERT_GE(crossings.size(), 3u);
+  const double measured_period = crossings[2] - crossings[0];
+  if (lmp.rank() == 0)
+    std::printf("plane wave: lattice PD speed %.2f m/s, continuum %.2f m/s, measured %.2f m/s\n", speed_pd,
+                speed_continuum, L / measured_period);
+  // Linear interpolation of the crossings over 5-step intervals and Verlet's phase error
+  // ((w dt)^2/24 ~ 2e-6) keep the period error near 1e-4; 0.2% leaves room for the small
+  // nonlinearity of the finite amplitude (strain 1.6e-5).
+  EXPECT_NEAR(measured_period, period, 2e-3 * period);
+}
+
+// Elastic-perfectly-plastic bond (Walayat et al. 2023, eq. 6): loaded past the yield stretch and
+// unloaded, the bond keeps the permanent set s_max - s_y.
+TEST(PairPMB, PlasticBondKeepsItsPermanentSet)
+{
+  const double r0 = 0.001, V = 1e-9, delta = 0.0015, sy = 2e-4, smax = 5e-4;
+  LammpsSession lmp;
+  lmp.run(two_points(r0, V, delta, fmt::format("s0 1e-2 yield {}", sy)));
+  lmp.run("run 0");
+  const double c = micromodulus(delta), k = c * V * V, tol = 1e-6 * k * sy;
+  auto force_at = [&](double s) {
+    lmp.run(fmt::format("set atom 2 x {:.17g}\nrun 0", r0 * (1.0 + s)));
+    return lmp.gather("f", 3)[0];
+  };
+  EXPECT_NEAR(force_at(0.5 * sy), k * 0.5 * sy, tol);      // elastic branch
+  EXPECT_NEAR(force_at(smax), k * sy, tol);                // capped at c s_y
+  EXPECT_NEAR(force_at(smax - sy), 0.0, tol);              // unloaded to the permanent set: no force
+  EXPECT_NEAR(force_at(smax - 2 * sy), -k * sy, tol);      // elastic unloading down to -s_y
+  // The yield is symmetric (the paper's Fig. 2: force non-zero in tension and compression):
+  // back at the reference length the bond yields in compression, s_p becomes s_y.
+  EXPECT_NEAR(force_at(0.0), -k * sy, tol);
+  EXPECT_NEAR(force_at(sy), 0.0, tol);                     // the new permanent set
+  EXPECT_NEAR(force_at(1.5 * sy), k * 0.5 * sy, tol);      // elastic again about it
+}
+
+// Two types with the same bulk material and a weak interface: a uniform stretch between the two
+// critical stretches breaks interface bonds only. Without the interface coefficient (averaged
+// properties) nothing breaks. Stock PERI ignores per-type critical stretch (LAMMPS issue #984).
+TEST(PairPMB, WeakInterfaceBreaksFirst)
+{
+  const double dx = 0.001, delta = 3.0001 * dx, s_bulk = 1e-3, s_interface = 2e-4;
+  for (bool weak : {true, false}) {
+    LammpsSession lmp;
+    const std::string coeffs = fmt::format(
+        "pair_coeff 1 1 E {0} rho {1} s0 {2}\npair_coeff 2 2 E {0} rho {1} s0 {2}\n{3}", E, rho, s_bulk,
+        weak ? fmt::format("pair_coeff 1 2 s0 {}", s_interface) : "");
+    lmp.run(block(dx, 12, 4, 4, fmt::format("pdem/pmb {} partial_volume no", delta), "", "s s s", 2));
+    lmp.run(fmt::format("region right block 5.5 INF INF INF INF INF\nset region right type 2\n{}", coeffs));
+    lmp.run("compute dmg all pdem/damage/atom\nrun 0");
+    const auto X = lmp.gather("x", 3);
+    // Uniform stretch 5e-4 along x: bonds along x are stretched by exactly that.
+    lmp.run("variable ux atom 5e-4*x\ndisplace_atoms all move v_ux 0 0 units box\nrun 0");
+    const auto damage = lmp.gather("c_dmg", 1);
+    const double interface_x = 5.5 * dx;
+    int damaged_near = 0, damaged_far = 0;
+    for (size_t i = 0; i < damage.size(); i++) {
+      const bool near = std::fabs(X[3 * i] - interface_x) < delta;
+      if (damage[i] > 0.0) (near ? damaged_near : damaged_far)++;
+    }
+    EXPECT_EQ(damaged_far, 0) << "bulk bonds must stay intact";
+    if (weak) EXPECT_GT(damaged_near, 0) << "interface bonds must break";
+    else EXPECT_EQ(damaged_near, 0) << "with averaged properties nothing breaks at this stretch";
+  }
+}
+
+namespace {
+
+// A block hit by a fast punch of its top-centre points: bonds break, damage spreads.
+// `preamble`: commands that must precede the box (newton, processors).
+std::string punched_block(const std::string &preamble)
+{
+  const double dx = 0.0005, delta = 3.0002 * dx;
+  return preamble + "\n" + block(dx, 16, 8, 8, fmt::format("pdem/pmb {}", delta),
+               fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
+      R"(
+compute dmg all pdem/damage/atom
+region punch block 6 10 2 6 6 INF
+group punch region punch
+velocity punch set 0 0 -20 units box
+fix nve all nve
+timestep 1e-8
+thermo_style custom step pe
+)";
+}
+
+// Per-atom results keyed by lattice site: atom IDs depend on how many ranks created the atoms.
+struct Snapshot {
+  std::vector<double> x, damage;
+};
+
+Snapshot snapshot(LammpsSession &lmp, const std::vector<double> &x0)
+{
+  const auto x = lmp.gather("x", 3), damage = lmp.gather("c_dmg", 1);
+  const size_t n = damage.size();
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  auto key = [&](size_t i) { return std::make_tuple(std::lround(x0[3 * i + 2] / 1e-5), std::lround(x0[3 * i + 1] / 1e-5),
+                                                    std::lround(x0[3 * i] / 1e-5)); };
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  Snapshot s;
+  for (size_t i : order) {
+    for (int d = 0; d < 3; d++) s.x.push_back(x[3 * i + d]);
+    s.damage.push_back(damage[i]);
+  }
+  return s;
+}
+
+// Runs `commands` after gathering the reference positions.
+Snapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, const std::string &commands)
+{
+  lmp.run(scene);
+  const auto x0 = lmp.gather("x", 3);
+  lmp.run(commands);
+  return snapshot(lmp, x0);
+}
+
+void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::string &what)
+{
+  ASSERT_EQ(a.x.size(), b.x.size());
+  double worst = 0.0;
+  size_t at = 0;
+  for (size_t k = 0; k < a.x.size(); k++)
+    if (std::fabs(a.x[k] - b.x[k]) > worst) worst = std::fabs(a.x[k] - b.x[k]), at = k;
+  if (worst > xtol) std::printf("worst at %zu: %g vs %g\n", at, a.x[at], b.x[at]);
+  EXPECT_LE(worst, xtol) << what << ": largest position difference";
+  int differ = 0;
+  for (size_t k = 0; k < a.damage.size(); k++) differ += std::fabs(a.damage[k] - b.damage[k]) > 1e-12;
+  EXPECT_EQ(differ, 0) << what << ": points whose damage differs";
+  EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
+}
+
+}    // namespace
+
+// The same breaking run on 1 and on 2 ranks (split across the bonds), newton on and off.
+// Tolerance: forces are summed in another order on 2 ranks, so positions differ by round-off,
+// ~1e-16 of the 4 mm box per step, amplified by the dynamics; 1e-13 m is ~1e-10 of the spacing.
+TEST(PairPMB, OneAndTwoRanksAgree)
+{
+  int np = 1, me = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_pmb_np2)";
+  Snapshot serial;
+  if (me == 0) {
+    LammpsSession one(PDEM_PLUGIN_FILE, MPI_COMM_SELF);
+    serial = run_and_snapshot(one, punched_block("newton on"), "run 300");
+  }
+  for (const char *newton : {"newton on", "newton off"}) {
+    LammpsSession two;
+    const Snapshot parallel = run_and_snapshot(two, punched_block(std::string(newton) + "\nprocessors 2 1 1"),
+                                               "run 300");
+    if (me == 0) expect_same(serial, parallel, 1e-13, newton);
+  }
+}
+
+// A run split by write_restart / read_restart continues as the unbroken run: bond states,
+// broken bonds and families come back from the restart file.
+TEST(PairPMB, RestartContinuesTheRun)
+{
+  const std::string file = scratch_path("pmb.restart");
+  Snapshot straight;
+  {
+    LammpsSession lmp;
+    straight = run_and_snapshot(lmp, punched_block("newton on"), "run 150\nwrite_restart " + file + "\nrun 150");
+  }
+  LammpsSession lmp;
+  lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve");
+  // Reference positions of the same atoms (IDs are kept by the restart) from the first session.
+  LammpsSession ref;
+  ref.run(punched_block("newton on"));
+  const auto x0 = ref.gather("x", 3);
+  lmp.run("run 150");
+  // Atoms come back in another local order, so sums run in another order: round-off only.
+  expect_same(straight, snapshot(lmp, x0), 1e-13, "restart");
+}
+
+// Every malformed argument gives a LAMMPS error that names what is wrong.
+TEST(PairPMB, BadInputGivesClearErrors)
+{
+  const std::string scene = block(0.001, 3, 3, 3, "pdem/pmb 0.003", "", "s s s", 2);
+  const std::string good = fmt::format("E {} rho {} s0 1e-3", E, rho);
+  struct Case {
+    std::string commands, expected;
+  };
+  const std::vector<Case> cases = {
+      {"pair_style pdem/pmb", "expected 'pair_style pdem/pmb <horizon>"},
+      {"pair_style pdem/pmb -1", "horizon (first argument) must be a positive length"},
+      {"pair_style pdem/pmb abc", "horizon (first argument) must be a positive length, got 'abc'"},
+      {"pair_style pdem/pmb 0.003 partial_volume maybe", "keyword partial_volume expects yes or no"},
+      {"pair_style pdem/pmb 0.003 partial_volume", "keyword partial_volume needs a value"},
+      {"pair_style pdem/pmb 0.003 colour red", "unknown keyword 'colour'"},
+      {"pair_coeff 1 1 E abc rho 2200 s0 1e-3", "keyword E expects a number (Young's modulus, Pa), got 'abc'"},
+      {"pair_coeff 1 1 E -1 rho 2200 s0 1e-3", "keyword E expects a positive number"},
+      {"pair_coeff 1 1 E 1e9 rho 0 s0 1e-3", "keyword rho expects a positive number"},
+      {"pair_coeff 1 1 E 1e9 rho 2200", "needs E, rho and one of s0 or G0"},
+      {"pair_coeff 1 1 rho 2200 s0 1e-3", "needs E, rho and one of s0 or G0"},
+      {"pair_coeff 1 1 E 1e9 rho 2200 s0", "keyword s0 needs a value"},
+      {"pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 G0 10", "s0 or the fracture energy G0, not both"},
+      {"pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 nu 0.3", "fixes Poisson's ratio at 1/4"},
+      {"pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 yield 2e-3", "must be below the critical stretch"},
+      {"pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 spin 1", "unknown keyword 'spin'"},
+      {"pair_coeff 1 2 rho 2200", "rho is a property of one type"},
+      {"pair_coeff 1 3 " + good, "Numeric index 3 is out of bounds"},
+      {"pair_coeff 1 1 " + good + "\nrun 0", "All pair coeffs are not set"},
+      {"pair_coeff * * " + good + "\nset group all mass 1.0\nrun 0", "has mass 1 but rho*volume"},
+  };
+  for (const auto &c : cases) {
+    LammpsSession lmp;
+    lmp.run(scene);
+    const std::string err = lmp.error_of(c.commands);
+    EXPECT_NE(err.find(c.expected), std::string::npos) << "commands: " << c.commands << "\n got: " << err;
+  }
+  // Atom style and map.
+  {
+    LammpsSession lmp;
+    const std::string err = lmp.error_of("units si\natom_style atomic\natom_modify map array\nlattice sc 0.001\n"
+                                         "region b block 0 2 0 2 0 2\ncreate_box 1 b\ncreate_atoms 1 box\n"
+                                         "mass 1 1e-6\npair_style pdem/pmb 0.003\npair_coeff * * " + good + "\nrun 0");
+    EXPECT_NE(err.find("needs per-atom mass and volume: use 'atom_style peri'"), std::string::npos) << err;
+  }
+  {
+    LammpsSession lmp;
+    const std::string err = lmp.error_of("units si\natom_style peri\nlattice sc 0.001\nregion b block 0 2 0 2 0 2\n"
+                                         "create_box 1 b\ncreate_atoms 1 box\npair_style pdem/pmb 0.003\n"
+                                         "pair_coeff * * " + good + "\nrun 0");
+    EXPECT_NE(err.find("needs an atom map"), std::string::npos) << err;
+  }
+}
