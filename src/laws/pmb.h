@@ -59,6 +59,8 @@ inline double stable_time_step(double density, double stiffness_sum)
 }
 
 inline double stretch(double length, double ref_length) { return (length - ref_length) / ref_length; }
+// The same with 1/xi precomputed (the force loop keeps it per bond to avoid a division).
+inline double stretch_from_inverse(double length, double inv_ref_length) { return length * inv_ref_length - 1.0; }
 
 // Elastic-perfectly-plastic bond (Walayat et al. 2023, eq. 6): the elastic part of the stretch,
 // s - s_p, is capped at +/- s_y; beyond it the permanent set s_p follows. Returns s - s_p.

@@ -380,7 +380,7 @@ void PairPMB::build_families()
     const int ti = type[i];
     for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
       const ListedBond &bond = bond_list[b];
-      const double beta_vv = bond.stiffness / micromodulus[ti][type[bond.j]];    // beta V_i V_j
+      const double beta_vv = bond.stiffness_length * bond.inv_ref_length / micromodulus[ti][type[bond.j]];
       bonds->family_volume[i] += beta_vv / v[i];
       if (bond.slot_j != ghost_slot) bonds->family_volume[bond.j] += beta_vv / v[bond.j];
     }
@@ -389,9 +389,14 @@ void PairPMB::build_families()
   bigint nb_local = 0, nb = 0;
   for (int i = 0; i < nlocal; i++) nb_local += bonds->npartner[i];
   MPI_Allreduce(&nb_local, &nb, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  // Memory the bonds take: family storage (both ends) plus the force loop's list.
+  double bytes_local = bonds->memory_usage() + bond_list.capacity() * sizeof(ListedBond) +
+      first_bond.capacity() * sizeof(int), bytes = 0.0;
+  MPI_Allreduce(&bytes_local, &bytes, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0)
-    utils::logmesg(lmp, "pair pdem/pmb: built {} bonds ({} per point at most), horizon {:.6g}\n", nb / 2,
-                   width, horizon);
+    utils::logmesg(lmp, "pair pdem/pmb: built {} bonds ({} per point at most), horizon {:.6g}; bond memory "
+                        "{:.1f} MiB = {:.1f} bytes per bond\n",
+                   nb / 2, width, horizon, bytes / 1048576.0, nb > 0 ? bytes / (0.5 * nb) : 0.0);
 }
 
 // Flat list of the intact bonds, grouped by local atom i. A bond between two local points is
@@ -439,8 +444,8 @@ void PairPMB::compile_bond_list()
       const double beta = partial_volume
           ? laws::partial_volume_factor(r0, horizon, 0.5 * (spacing[i] + spacing[j]))
           : 1.0;
-      bond.ref_length = r0;
-      bond.stiffness = micromodulus[ti][type[j]] * beta * vfrac[i] * vfrac[j];
+      bond.inv_ref_length = 1.0 / r0;
+      bond.stiffness_length = micromodulus[ti][type[j]] * beta * vfrac[i] * vfrac[j] * r0;
       bond.crit_stretch = crit_stretch[ti][type[j]];
       bond_list.push_back(bond);
     }
@@ -476,7 +481,7 @@ bool PairPMB::refresh_ghost_partners()
 void PairPMB::break_bond(int i, ListedBond &bond)
 {
   const int j = bond.j;
-  const double beta_vv = bond.stiffness / micromodulus[atom->type[i]][atom->type[j]];
+  const double beta_vv = bond.stiffness_length * bond.inv_ref_length / micromodulus[atom->type[i]][atom->type[j]];
   bonds->broken[i][bond.slot_i] = 1;
   bonds->broken_volume[i] += beta_vv / atom->vfrac[i];
   if (bond.slot_j != ghost_slot) {
@@ -485,31 +490,37 @@ void PairPMB::break_bond(int i, ListedBond &bond)
   }
   // Count each bond once globally: by its local-local listing, or by the lower-ID end.
   if (bond.slot_j != ghost_slot || atom->tag[i] < atom->tag[j]) nbroken++;
-  bond.stiffness = 0.0;
+  bond.stiffness_length = 0.0;
   bond.crit_stretch = unbounded;
 }
 
 template <bool EV, bool PLASTIC> void PairPMB::eval()
 {
-  double **x = atom->x, **f = atom->f;
+  // x and f are contiguous nmax x 3 blocks: index them flat to save a pointer load per access.
+  const double *const x = atom->x[0];
+  double *const f = atom->f[0];
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
   double **plastic_set = bonds->plastic_set;
   ListedBond *list = bond_list.data();
+  // Tallies in locals: members would be reloaded after every store through f.
+  double energy_sum = 0.0, vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const bool want_energy = eflag_either, want_virial = vflag_either;
+  const bool per_atom_energy = eflag_atom, per_atom_virial = vflag_atom;
 
   for (int i = 0; i < nlocal; i++) {
     const int end = first_bond[i + 1];
     if (first_bond[i] == end) continue;
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
     for (int b = first_bond[i]; b < end; b++) {
       ListedBond &bond = list[b];
       const int j = bond.j;
-      const double dx = x[j][0] - xi, dy = x[j][1] - yi, dz = x[j][2] - zi;
+      const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi, dz = x[3 * j + 2] - zi;
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double s = laws::stretch(r, bond.ref_length);
+      const double s = laws::stretch_from_inverse(r, bond.inv_ref_length);
       if (laws::bond_breaks(s, bond.crit_stretch)) {
-        if (bond.stiffness != 0.0) break_bond(i, bond);
+        if (bond.stiffness_length != 0.0) break_bond(i, bond);
         continue;
       }
       double s_el = s;
@@ -520,33 +531,36 @@ template <bool EV, bool PLASTIC> void PairPMB::eval()
         plastic_set[i][bond.slot_i] = set;
         if (bond.slot_j != ghost_slot) plastic_set[j][bond.slot_j] = set;
       }
-      const double fr = laws::bond_force(bond.stiffness, s_el) / r;    // force on i per unit of (x_j - x_i)
+      // Force on i per unit of (x_j - x_i).
+      const double fr = laws::bond_force(bond.stiffness_length * bond.inv_ref_length, s_el) / r;
       fxi += fr * dx;
       fyi += fr * dy;
       fzi += fr * dz;
       const bool local_pair = bond.slot_j != ghost_slot;
       if (local_pair) {
-        f[j][0] -= fr * dx;
-        f[j][1] -= fr * dy;
-        f[j][2] -= fr * dz;
+        f[3 * j] -= fr * dx;
+        f[3 * j + 1] -= fr * dy;
+        f[3 * j + 2] -= fr * dz;
       }
       if (EV) {
         // A ghost-listed bond is also evaluated by the partner's rank: each tallies half.
         const double share = local_pair ? 1.0 : 0.5;
-        if (eflag_either) {
-          const double w = laws::bond_energy(bond.stiffness, s_el, bond.ref_length);
-          if (eflag_global) eng_vdwl += share * w;
-          if (eflag_atom) {
+        if (want_energy) {
+          // 1/2 k s^2 xi, with k xi kept per bond so that no division is needed here.
+          const double w = laws::bond_energy(bond.stiffness_length, s_el, 1.0);
+          energy_sum += share * w;
+          if (per_atom_energy) {
             eatom[i] += 0.5 * w;
             if (local_pair) eatom[j] += 0.5 * w;
           }
         }
-        if (vflag_either) {
-          const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz,
-                               -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
-          if (vflag_global)
-            for (int k = 0; k < 6; k++) virial[k] += share * v[k];
-          if (vflag_atom) {
+        if (want_virial) {
+          const double sf = -share * fr;
+          vsum[0] += sf * dx * dx, vsum[1] += sf * dy * dy, vsum[2] += sf * dz * dz;
+          vsum[3] += sf * dx * dy, vsum[4] += sf * dx * dz, vsum[5] += sf * dy * dz;
+          if (per_atom_virial) {
+            const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz,
+                                 -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
             for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
             if (local_pair)
               for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
@@ -554,9 +568,14 @@ template <bool EV, bool PLASTIC> void PairPMB::eval()
         }
       }
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
+    f[3 * i] += fxi;
+    f[3 * i + 1] += fyi;
+    f[3 * i + 2] += fzi;
+  }
+  if (EV) {
+    if (eflag_global) eng_vdwl += energy_sum;
+    if (vflag_global)
+      for (int k = 0; k < 6; k++) virial[k] += vsum[k];
   }
 }
 

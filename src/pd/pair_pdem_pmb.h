@@ -45,8 +45,8 @@ class PairPMB : public LAMMPS_NS::Pair {
     int j;                    // partner, local or ghost index
     std::uint16_t slot_i;     // position of j in i's family
     std::uint16_t slot_j;     // position of i in j's family, or ghost_slot when j is a ghost
-    double ref_length;        // xi
-    double stiffness;         // c_ij beta V_i V_j (0 once broken)
+    double inv_ref_length;    // 1/xi
+    double stiffness_length;  // c_ij beta V_i V_j xi (0 once broken); force = this / xi * s
     double crit_stretch;      // s0_ij (infinite once broken)
   };
   static constexpr std::uint16_t ghost_slot = 0xFFFF;

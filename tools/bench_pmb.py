@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Benchmark pair pdem/pmb against stock peri/pmb on the same scene, in one run of this script.
+
+The scene is tools/bench/in.stock_peri_cylinder (59,073 points, dx = 0.5 mm, horizon 1.5001 mm)
+and its pdem/pmb twin tools/bench/in.pdem_pmb_cylinder. Prints per-step time, bond updates per
+second, memory per bond and the ratio stock/ours, for 1 and 2 MPI ranks. Not part of the tests.
+
+usage: tools/bench_pmb.py [--steps N] [--stock-steps N] [--ranks 1,2]
+"""
+import argparse
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+LAUNCHER = ROOT / "tools" / "pdem-lmp"
+BENCH = ROOT / "tools" / "bench"
+
+
+def run(deck, steps, ranks, extra=()):
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [str(LAUNCHER)] + (["-np", str(ranks)] if ranks > 1 else []) + \
+              ["-in", str(BENCH / deck), "-var", "steps", str(steps), "-log", "none", *extra]
+        out = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"benchmark run failed: {' '.join(cmd)}\n{out.stdout[-2000:]}{out.stderr[-2000:]}")
+    text = out.stdout
+    loop = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", text)
+    pair = re.search(r"^Pair\s+\|\s+\S+\s+\|\s+([0-9.eE+-]+)", text, re.M)
+    bonds = re.search(r"built (\d+) bonds .* = ([0-9.]+) bytes per bond", text)
+    return {
+        "step_s": float(loop.group(1)) / int(loop.group(3)),
+        "pair_s": float(pair.group(1)) / int(loop.group(3)) if pair else float("nan"),
+        "bonds": int(bonds.group(1)) if bonds else None,
+        "bytes_per_bond": float(bonds.group(2)) if bonds else None,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, default=200, help="steps of each pdem/pmb run")
+    ap.add_argument("--stock-steps", type=int, default=30, help="steps of each stock run (~0.4 s each)")
+    ap.add_argument("--ranks", default="1,2")
+    args = ap.parse_args()
+    # The stock deck's bond count (|xi| <= delta, as pdem/pmb with partial_volume no) is taken from ours.
+    print(f"{'ranks':>5} {'style':<28} {'s/step':>9} {'pair s/step':>11} {'bond upd/s':>11} "
+          f"{'B/bond':>7} {'stock/ours':>10}")
+    for ranks in [int(r) for r in args.ranks.split(",")]:
+        stock = run("in.stock_peri_cylinder", args.stock_steps, ranks)
+        ours = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no"])
+        ours_pv = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "yes"])
+        nb = ours["bonds"]
+        rows = [("peri/pmb (stock)", stock, nb), ("pdem/pmb partial_volume no", ours, nb),
+                ("pdem/pmb partial_volume yes", ours_pv, ours_pv["bonds"])]
+        for name, r, bonds in rows:
+            rate = bonds / r["step_s"] if bonds else float("nan")
+            bpb = f"{r['bytes_per_bond']:.1f}" if r["bytes_per_bond"] else "-"
+            ratio = stock["step_s"] / r["step_s"]
+            print(f"{ranks:>5} {name:<28} {r['step_s']:9.4f} {r['pair_s']:11.4f} {rate:11.3e} {bpb:>7} {ratio:10.1f}")
+    print("bond upd/s counts each bond once per step (a bond has two ends); timings are wall clock on this machine.")
+
+
+if __name__ == "__main__":
+    main()
