@@ -1,6 +1,6 @@
 // Hertz–Mindlin contact law between two spheres (or a sphere and a flat), header-only.
 //
-// Physics: /work/shared/docs/physics.md §3.  Normal force: Hertz (1882); tangential no-slip
+// Physics: shared/docs/physics.md §3.  Normal force: Hertz (1882); tangential no-slip
 // stiffness: Mindlin (1949); Coulomb cap; damping of the "Hertz dashpot" kind C = psi sqrt(m* K)
 // with the damping ratio taken from a coefficient of restitution (Tsuji, Tanaka & Ishida 1992,
 // Powder Technol. 71:239; the 2 sqrt(5/6) form as used by Thornton et al. 2013, Powder Technol.

@@ -5,6 +5,8 @@
 #include "error.h"
 #include "utils.h"
 
+#include "contact/fix_pdem_contacts.h"
+#include "contact/pair_pdem_hertz_mindlin.h"
 #include "pd/compute_pdem_damage_atom.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
@@ -16,6 +18,13 @@ using namespace LAMMPS_NS;
 namespace {
 
 void *create_pair_pmb(void *lmp) { return new PDEM::PairPMB(static_cast<LAMMPS *>(lmp)); }
+
+void *create_pair_hertz_mindlin(void *lmp) { return new PDEM::PairHertzMindlin(static_cast<LAMMPS *>(lmp)); }
+
+void *create_fix_contacts(void *lmp, int narg, char **arg)
+{
+  return new PDEM::FixContacts(static_cast<LAMMPS *>(lmp), narg, arg);
+}
 
 void *create_fix_bonds(void *lmp, int narg, char **arg)
 {
@@ -39,6 +48,10 @@ const StyleEntry pdem_styles[] = {
     {"pair", "pdem/pmb", "PDEM bond-based PMB peridynamics with damage", create_pair_pmb, nullptr},
     {"fix", "PDEM/BONDS", "PDEM bond families (internal, created by pair pdem/pmb)", nullptr,
      create_fix_bonds},
+    {"pair", "pdem/hertz/mindlin", "PDEM Hertz-Mindlin contact with damping, friction, rolling",
+     create_pair_hertz_mindlin, nullptr},
+    {"fix", "PDEM/CONTACTS", "PDEM contact history (internal, created by pair pdem/hertz/mindlin)", nullptr,
+     create_fix_contacts},
     {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create_compute_damage},
 };
 

@@ -1,0 +1,155 @@
+#include "contact/fix_pdem_contacts.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "memory.h"
+
+#include <algorithm>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace PDEM {
+
+FixContacts::FixContacts(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+{
+  if (narg != 3) error->all(FLERR, "Illegal fix {} command: it takes no arguments", style);
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  maxexchange_dynamic = 1;
+  maxexchange = 1;
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+}
+
+FixContacts::~FixContacts()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(ncontact);
+  memory->destroy(partner);
+  memory->destroy(values);
+}
+
+void FixContacts::reallocate(int new_width, int new_nvalues)
+{
+  tagint **old_partner = partner;
+  double **old_values = values;
+  partner = nullptr, values = nullptr;
+  if (new_width > 0) {
+    memory->create(partner, nmax_local, new_width, "pdem/contacts:partner");
+    if (new_nvalues > 0) memory->create(values, nmax_local, new_width * new_nvalues, "pdem/contacts:values");
+  }
+  const int keep_values = std::min(nvalues, new_nvalues);
+  for (int i = 0; i < atom->nlocal; i++) {
+    ncontact[i] = std::min(ncontact[i], new_width);
+    for (int k = 0; k < ncontact[i]; k++) {
+      partner[i][k] = old_partner[i][k];
+      for (int v = 0; v < new_nvalues; v++)
+        values[i][k * new_nvalues + v] = v < keep_values ? old_values[i][k * nvalues + v] : 0.0;
+    }
+  }
+  memory->destroy(old_partner);
+  memory->destroy(old_values);
+  width = new_width;
+  nvalues = new_nvalues;
+  maxexchange = 1 + width * (1 + nvalues);
+}
+
+void FixContacts::set_values_per_contact(int n)
+{
+  if (n != nvalues) reallocate(std::max(width, 4), n);
+}
+
+void FixContacts::ensure_width(int n)
+{
+  if (n > width) reallocate(std::max(n, 2 * width), nvalues);
+}
+
+void FixContacts::grow_arrays(int nmax)
+{
+  memory->grow(ncontact, nmax, "pdem/contacts:ncontact");
+  nmax_local = nmax;
+  if (width > 0) {
+    memory->grow(partner, nmax, width, "pdem/contacts:partner");
+    if (nvalues > 0) memory->grow(values, nmax, width * nvalues, "pdem/contacts:values");
+  }
+}
+
+void FixContacts::copy_arrays(int i, int j, int)
+{
+  ncontact[j] = ncontact[i];
+  if (ncontact[i] == 0) return;
+  std::memcpy(partner[j], partner[i], ncontact[i] * sizeof(tagint));
+  std::memcpy(values[j], values[i], ncontact[i] * nvalues * sizeof(double));
+}
+
+void FixContacts::set_arrays(int i) { ncontact[i] = 0; }
+
+int FixContacts::pack_exchange(int i, double *buf)
+{
+  int m = 0;
+  buf[m++] = ncontact[i];
+  for (int k = 0; k < ncontact[i]; k++) {
+    buf[m++] = ubuf(partner[i][k]).d;
+    for (int v = 0; v < nvalues; v++) buf[m++] = values[i][k * nvalues + v];
+  }
+  return m;
+}
+
+int FixContacts::unpack_exchange(int i, double *buf)
+{
+  int m = 0;
+  const int n = static_cast<int>(buf[m++]);
+  ensure_width(n);
+  ncontact[i] = n;
+  for (int k = 0; k < n; k++) {
+    partner[i][k] = (tagint) ubuf(buf[m++]).i;
+    for (int v = 0; v < nvalues; v++) values[i][k * nvalues + v] = buf[m++];
+  }
+  return m;
+}
+
+void FixContacts::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  double list[2] = {(double) width, (double) nvalues};
+  int size = sizeof(list);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 2, fp);
+}
+
+void FixContacts::restart(char *buf)
+{
+  auto *list = reinterpret_cast<double *>(buf);
+  reallocate(std::max(width, static_cast<int>(list[0])), static_cast<int>(list[1]));
+}
+
+int FixContacts::pack_restart(int i, double *buf)
+{
+  const int m = pack_exchange(i, buf + 1);
+  buf[0] = m + 1;
+  return m + 1;
+}
+
+void FixContacts::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  unpack_exchange(nlocal, &extra[nlocal][m + 1]);
+}
+
+int FixContacts::size_restart(int i) { return 2 + ncontact[i] * (1 + nvalues); }
+int FixContacts::maxsize_restart() { return 2 + width * (1 + nvalues); }
+
+double FixContacts::memory_usage()
+{
+  return (double) nmax_local * (sizeof(int) + width * (sizeof(tagint) + nvalues * sizeof(double)));
+}
+
+}    // namespace PDEM

@@ -1,0 +1,415 @@
+#include "contact/pair_pdem_hertz_mindlin.h"
+
+#include "common/parse.h"
+#include "contact/fix_pdem_contacts.h"
+#include "laws/hertz_mindlin.h"
+#include "pd/fix_pdem_bonds.h"
+#include "pd/pair_pdem_pmb.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+using namespace LAMMPS_NS;
+
+namespace PDEM {
+
+namespace {
+constexpr double not_given = std::numeric_limits<double>::quiet_NaN();
+bool given(double v) { return !std::isnan(v); }
+// Value of a pair entry: as given, else (for I != J) the mean of the two types' own values,
+// else `fallback`.
+double pair_or_mean(double **in, int i, int j, double fallback)
+{
+  if (given(in[i][j])) return in[i][j];
+  if (i == j) return fallback;
+  const double a = given(in[i][i]) ? in[i][i] : fallback, b = given(in[j][j]) ? in[j][j] : fallback;
+  return 0.5 * (a + b);
+}
+}    // namespace
+
+PairHertzMindlin::PairHertzMindlin(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  finitecutflag = 1;
+  no_virial_fdotr_compute = 1;    // forces go to local atoms only (each side of a contact computes its own)
+}
+
+PairHertzMindlin::~PairHertzMindlin()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(youngs);
+    memory->destroy(poisson);
+    memory->destroy(shear);
+    memory->destroy(max_radius);
+    memory->destroy(restitution_in);
+    memory->destroy(damping_in);
+    memory->destroy(tangential_damping_in);
+    memory->destroy(friction_in);
+    memory->destroy(rolling_in);
+    memory->destroy(e_star);
+    memory->destroy(g_star);
+    memory->destroy(psi_n);
+    memory->destroy(psi_t);
+    memory->destroy(friction);
+    memory->destroy(rolling);
+  }
+  if (modify && modify->get_fix_by_id(contacts_fix_id)) modify->delete_fix(contacts_fix_id);
+}
+
+void PairHertzMindlin::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(youngs, n, "pair:youngs");
+  memory->create(poisson, n, "pair:poisson");
+  memory->create(shear, n, "pair:shear");
+  memory->create(max_radius, n, "pair:max_radius");
+  for (double ***a : {&restitution_in, &damping_in, &tangential_damping_in, &friction_in, &rolling_in,
+                      &e_star, &g_star, &psi_n, &psi_t, &friction, &rolling})
+    memory->create(*a, n, n, "pair:coeff");
+  for (int i = 0; i < n; i++) {
+    youngs[i] = poisson[i] = shear[i] = not_given;
+    max_radius[i] = 0.0;
+    for (int j = 0; j < n; j++) {
+      setflag[i][j] = 0;
+      restitution_in[i][j] = damping_in[i][j] = tangential_damping_in[i][j] = not_given;
+      friction_in[i][j] = rolling_in[i][j] = not_given;
+    }
+  }
+}
+
+/* pair_style pdem/hertz/mindlin [limit_damping] */
+void PairHertzMindlin::settings(int narg, char **arg)
+{
+  limit_damping = false;
+  for (int iarg = 0; iarg < narg; iarg++) {
+    if (strcmp(arg[iarg], "limit_damping") == 0)
+      limit_damping = true;
+    else
+      error->all(FLERR, "pair_style pdem/hertz/mindlin: unknown keyword '{}' (known: limit_damping)", arg[iarg]);
+  }
+}
+
+/* pair_coeff I J [E v] [nu v] [G v] [restitution e | damping psi] [tangential_damping psi]
+                  [friction mu] [rolling mu_r] */
+void PairHertzMindlin::coeff(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "Incorrect args for pair coefficients: pair_coeff I J keyword value ...");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  const ArgReader args{error, lmp, "pair_coeff (pdem/hertz/mindlin)"};
+  double E = not_given, nu = not_given, G = not_given, e = not_given, psi = not_given, psi_tan = not_given;
+  double mu = not_given, mu_roll = not_given;
+  for (int iarg = 2; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (key == "E") E = args.number(narg, arg, iarg, Range::Positive, "Young's modulus, pressure units");
+    else if (key == "nu") {
+      nu = args.number(narg, arg, iarg, Range::Any, "Poisson's ratio");
+      if (!(nu > -1.0 && nu < 0.5))
+        error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): keyword nu expects a Poisson's ratio in (-1, 0.5), "
+                          "got {}", arg[iarg + 1]);
+    } else if (key == "G") G = args.number(narg, arg, iarg, Range::Positive, "shear modulus, pressure units");
+    else if (key == "restitution") e = args.number(narg, arg, iarg, Range::UnitInterval, "coefficient of restitution");
+    else if (key == "damping") psi = args.number(narg, arg, iarg, Range::NonNegative, "normal damping ratio psi_n");
+    else if (key == "tangential_damping")
+      psi_tan = args.number(narg, arg, iarg, Range::NonNegative, "tangential damping ratio psi_t");
+    else if (key == "friction") mu = args.number(narg, arg, iarg, Range::NonNegative, "Coulomb friction coefficient");
+    else if (key == "rolling") mu_roll = args.number(narg, arg, iarg, Range::NonNegative, "rolling friction coefficient");
+    else
+      error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): unknown keyword '{}' (known: E nu G restitution damping "
+                        "tangential_damping friction rolling)", key);
+  }
+  if (given(e) && given(psi))
+    error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): give restitution or damping, not both");
+
+  bool covers_diagonal = false;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) covers_diagonal |= (i == j);
+  if ((given(E) || given(nu) || given(G)) && !covers_diagonal)
+    error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): E, nu and G belong to one type; give them with "
+                      "pair_coeff I I (a pair I J takes restitution, damping, tangential_damping, friction, rolling)");
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      if (i == j) {
+        if (given(E)) youngs[i] = E;
+        if (given(nu)) poisson[i] = nu;
+        if (given(G)) shear[i] = G;
+        if (!given(youngs[i]) || !given(poisson[i]))
+          error->all(FLERR, "pair_coeff (pdem/hertz/mindlin) for type {0} {0} needs E and nu, e.g. "
+                            "'pair_coeff {0} {0} E 206e9 nu 0.28 restitution 0.8 friction 0.3'", i);
+      }
+      restitution_in[i][j] = e;
+      damping_in[i][j] = psi;
+      tangential_damping_in[i][j] = psi_tan;
+      friction_in[i][j] = mu;
+      rolling_in[i][j] = mu_roll;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair matched");
+}
+
+void PairHertzMindlin::derive_pair(int i, int j)
+{
+  const double gi = given(shear[i]) ? shear[i] : laws::shear_modulus_from(youngs[i], poisson[i]);
+  const double gj = given(shear[j]) ? shear[j] : laws::shear_modulus_from(youngs[j], poisson[j]);
+  e_star[i][j] = e_star[j][i] = laws::effective_modulus(youngs[i], poisson[i], youngs[j], poisson[j]);
+  g_star[i][j] = g_star[j][i] = laws::effective_shear_modulus(gi, poisson[i], gj, poisson[j]);
+
+  // Normal damping ratio of one entry: given directly, or from a restitution coefficient.
+  auto own_psi = [&](int a, int b) {
+    if (given(damping_in[a][b])) return damping_in[a][b];
+    if (given(restitution_in[a][b])) return laws::damping_ratio_from_restitution(restitution_in[a][b]);
+    return not_given;
+  };
+  double pn = own_psi(i, j);
+  if (!given(pn) && i != j) {
+    const double a = own_psi(i, i), b = own_psi(j, j);
+    pn = 0.5 * ((given(a) ? a : 0.0) + (given(b) ? b : 0.0));
+  }
+  if (!given(pn)) pn = 0.0;
+  psi_n[i][j] = psi_n[j][i] = pn;
+  psi_t[i][j] = psi_t[j][i] = pair_or_mean(tangential_damping_in, i, j, pn);
+  friction[i][j] = friction[j][i] = pair_or_mean(friction_in, i, j, 0.0);
+  rolling[i][j] = rolling[j][i] = pair_or_mean(rolling_in, i, j, 0.0);
+}
+
+void PairHertzMindlin::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Pair style pdem/hertz/mindlin needs sphere radius, mass, angular velocity and torque: "
+                      "use 'atom_style sphere' or 'atom_style hybrid sphere peri'");
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "Pair style pdem/hertz/mindlin needs ghost velocities: add 'comm_modify vel yes'");
+
+  any_damping = any_friction = any_rolling = false;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] || (setflag[i][i] && setflag[j][j])) {
+        derive_pair(i, j);
+        any_damping |= psi_n[i][j] > 0.0 || psi_t[i][j] > 0.0;
+        any_friction |= friction[i][j] > 0.0;
+        any_rolling |= rolling[i][j] > 0.0;
+      }
+
+  // Only the neighbours a contact can reach: radius_i + radius_j + skin.
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
+
+  history_size = (any_friction ? 3 : 0) + (any_rolling ? 3 : 0);
+  contacts = dynamic_cast<FixContacts *>(modify->get_fix_by_id(contacts_fix_id));
+  if (history_size > 0) {
+    if (!contacts)
+      contacts = dynamic_cast<FixContacts *>(modify->add_fix(std::string(contacts_fix_id) + " all PDEM/CONTACTS"));
+    if (!contacts) error->all(FLERR, "Pair style pdem/hertz/mindlin could not create its history fix");
+    contacts->set_values_per_contact(history_size);
+  }
+  bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+
+  // Largest radius of each type, for the communication cutoff.
+  std::vector<double> local(atom->ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(local.data(), max_radius, atom->ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+double PairHertzMindlin::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0 && !(setflag[i][i] && setflag[j][j]))
+    error->all(FLERR, "All pair coeffs are not set (pdem/hertz/mindlin types {} and {})", i, j);
+  derive_pair(i, j);
+  return max_radius[i] + max_radius[j];
+}
+
+template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMindlin::eval(int eflag, int vflag)
+{
+  constexpr bool HISTORY = FRICTION || ROLLING;
+  constexpr int roll_offset = FRICTION ? 3 : 0;
+  double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const double dt = update->dt;
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const int nvalues = history_size;
+
+  std::vector<tagint> new_partner;
+  std::vector<double> new_values;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    new_partner.clear();
+    new_values.clear();
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      laws::ContactGeometry g;
+      if (!laws::sphere_sphere_geometry(x[i], x[j], radius[i], radius[j], g)) continue;
+      // PD points joined by an intact bond interact through the bond, not by contact.
+      if (bonds && bonds->built && i < atom->nlocal && bonds->npartner[i] > 0) {
+        const int p = bonds->find_partner(i, tag[j]);
+        if (p >= 0 && !bonds->broken[i][p]) continue;
+      }
+      const int jtype = type[j];
+      const laws::ContactPair cp(e_star[itype][jtype], g_star[itype][jtype],
+                                 laws::effective_radius(radius[i], radius[j]),
+                                 laws::effective_mass(rmass[i], rmass[j]), psi_n[itype][jtype],
+                                 psi_t[itype][jtype], friction[itype][jtype]);
+      double history[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+      if (HISTORY) {
+        if (const double *old = contacts->find(i, tag[j]))
+          for (int k = 0; k < nvalues; k++) history[k] = old[k];
+      }
+      const laws::PairResult res =
+          laws::hertz_mindlin_pair<DAMP, DAMP, FRICTION, TENSILE>(cp, g, v[i], v[j], omega[i], omega[j], dt, history);
+      for (int k = 0; k < 3; k++) {
+        f[i][k] += res.F_i[k];
+        torque[i][k] += res.T_i[k];
+      }
+      if (ROLLING) {
+        const double K_n = cp.kn_pref * std::sqrt(g.D);
+        double M[3];
+        laws::rolling_resistance_epsd(cp, rolling[itype][jtype], K_n, std::fabs(res.F_n), g.n, omega[i], omega[j],
+                                      dt, history + roll_offset, M);
+        for (int k = 0; k < 3; k++) torque[i][k] += M[k];
+      }
+      if (HISTORY) {
+        new_partner.push_back(tag[j]);
+        new_values.insert(new_values.end(), history, history + nvalues);
+      }
+      if (eflag || vflag) {
+        // Each contact is evaluated from both sides: each side tallies half.
+        if (eflag) {
+          // Elastic energy: Hertz 2/5 F_el D; tangential spring 1/2 K_t |D_t|^2 (K_t at the current D).
+          double w = 0.4 * (4.0 / 3.0) * cp.E_star * std::sqrt(cp.R_star) * g.D * std::sqrt(g.D) * g.D;
+          if (FRICTION) w += 0.5 * cp.kt_pref * std::sqrt(g.D) * laws::dot3(history, history);
+          if (eflag_global) eng_vdwl += 0.5 * w;
+          if (eflag_atom) eatom[i] += 0.5 * w;
+        }
+        if (vflag) {
+          const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+          const double vir[6] = {0.5 * d[0] * res.F_i[0], 0.5 * d[1] * res.F_i[1], 0.5 * d[2] * res.F_i[2],
+                                 0.5 * d[0] * res.F_i[1], 0.5 * d[0] * res.F_i[2], 0.5 * d[1] * res.F_i[2]};
+          if (vflag_global)
+            for (int k = 0; k < 6; k++) virial[k] += vir[k];
+          if (vflag_atom)
+            for (int k = 0; k < 6; k++) vatom[i][k] += vir[k];
+        }
+      }
+    }
+
+    // Replace i's records by the contacts it has now: ended contacts drop out.
+    if (HISTORY) {
+      const int n = static_cast<int>(new_partner.size());
+      contacts->ensure_width(n);
+      contacts->ncontact[i] = n;
+      for (int k = 0; k < n; k++) {
+        contacts->partner[i][k] = new_partner[k];
+        for (int m = 0; m < nvalues; m++) contacts->values[i][k * nvalues + m] = new_values[k * nvalues + m];
+      }
+    }
+  }
+}
+
+void PairHertzMindlin::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  const bool ev = eflag_either || vflag_either;
+  // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
+  using Kernel = void (PairHertzMindlin::*)(int, int);
+  static constexpr Kernel kernels[16] = {
+      &PairHertzMindlin::eval<false, false, false, false>, &PairHertzMindlin::eval<false, false, false, true>,
+      &PairHertzMindlin::eval<false, false, true, false>,  &PairHertzMindlin::eval<false, false, true, true>,
+      &PairHertzMindlin::eval<false, true, false, false>,  &PairHertzMindlin::eval<false, true, false, true>,
+      &PairHertzMindlin::eval<false, true, true, false>,   &PairHertzMindlin::eval<false, true, true, true>,
+      &PairHertzMindlin::eval<true, false, false, false>,  &PairHertzMindlin::eval<true, false, false, true>,
+      &PairHertzMindlin::eval<true, false, true, false>,   &PairHertzMindlin::eval<true, false, true, true>,
+      &PairHertzMindlin::eval<true, true, false, false>,   &PairHertzMindlin::eval<true, true, false, true>,
+      &PairHertzMindlin::eval<true, true, true, false>,    &PairHertzMindlin::eval<true, true, true, true>};
+  const int which = (any_damping ? 8 : 0) + (any_friction ? 4 : 0) + (any_rolling ? 2 : 0) + (limit_damping ? 0 : 1);
+  (this->*kernels[which])(ev && eflag_either, ev && vflag_either);
+}
+
+void PairHertzMindlin::write_restart_settings(FILE *fp)
+{
+  int flag = limit_damping ? 1 : 0;
+  fwrite(&flag, sizeof(int), 1, fp);
+}
+
+void PairHertzMindlin::read_restart_settings(FILE *fp)
+{
+  int flag = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &flag, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&flag, 1, MPI_INT, 0, world);
+  limit_damping = flag != 0;
+}
+
+void PairHertzMindlin::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    const double t[3] = {youngs[i], poisson[i], shear[i]};
+    fwrite(t, sizeof(double), 3, fp);
+  }
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (!setflag[i][j]) continue;
+      const double p[5] = {restitution_in[i][j], damping_in[i][j], tangential_damping_in[i][j], friction_in[i][j],
+                           rolling_in[i][j]};
+      fwrite(p, sizeof(double), 5, fp);
+    }
+}
+
+void PairHertzMindlin::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    double t[3];
+    if (me == 0) utils::sfread(FLERR, t, sizeof(double), 3, fp, nullptr, error);
+    MPI_Bcast(t, 3, MPI_DOUBLE, 0, world);
+    youngs[i] = t[0], poisson[i] = t[1], shear[i] = t[2];
+  }
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      double p[5];
+      if (me == 0) utils::sfread(FLERR, p, sizeof(double), 5, fp, nullptr, error);
+      MPI_Bcast(p, 5, MPI_DOUBLE, 0, world);
+      restitution_in[i][j] = p[0], damping_in[i][j] = p[1], tangential_damping_in[i][j] = p[2];
+      friction_in[i][j] = p[3], rolling_in[i][j] = p[4];
+    }
+}
+
+double PairHertzMindlin::memory_usage() { return Pair::memory_usage(); }
+
+}    // namespace PDEM

@@ -1,0 +1,59 @@
+// pair_style pdem/hertz/mindlin: Hertz normal force, Mindlin tangential stick-slip with Coulomb
+// friction, viscous damping and optional rolling resistance between spheres (DEM spheres and PD
+// points seen as spheres of their contact radius). The law of one contact is laws/hertz_mindlin.h;
+// this class is the LAMMPS glue. Doc: doc/pair_pdem_hertz_mindlin.md.
+#ifndef PDEM_PAIR_HERTZ_MINDLIN_H
+#define PDEM_PAIR_HERTZ_MINDLIN_H
+
+#include "pair.h"
+
+namespace PDEM {
+
+class FixContacts;
+class FixBonds;
+
+class PairHertzMindlin : public LAMMPS_NS::Pair {
+ public:
+  explicit PairHertzMindlin(LAMMPS_NS::LAMMPS *);
+  ~PairHertzMindlin() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void reset_dt() override {}    // dt is read from update->dt every step, never cached
+  double memory_usage() override;
+
+  static constexpr const char *contacts_fix_id = "PDEM_CONTACTS";
+
+ private:
+  bool limit_damping = false;    // clamp the total normal force at >= 0
+
+  // Per type (index 1..ntypes); NaN where not given.
+  double *youngs = nullptr, *poisson = nullptr, *shear = nullptr;
+  // Per type pair as given; NaN = mix from the two types.
+  double **restitution_in = nullptr, **damping_in = nullptr, **tangential_damping_in = nullptr;
+  double **friction_in = nullptr, **rolling_in = nullptr;
+  // Derived per type pair.
+  double **e_star = nullptr, **g_star = nullptr, **psi_n = nullptr, **psi_t = nullptr;
+  double **friction = nullptr, **rolling = nullptr;
+  double *max_radius = nullptr;
+
+  bool any_damping = false, any_friction = false, any_rolling = false;
+  int history_size = 0;    // doubles per contact: tangential (3) + rolling (3)
+  FixContacts *contacts = nullptr;
+  FixBonds *bonds = nullptr;    // pdem/pmb's families, to skip bonded PD-PD pairs
+
+  void allocate();
+  void derive_pair(int i, int j);
+  template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void eval(int eflag, int vflag);
+};
+
+}    // namespace PDEM
+
+#endif
