@@ -1,0 +1,335 @@
+// pair_style pdem/hertz/mindlin against Hertz theory (physics.md section 3; Johnson, "Contact
+// Mechanics", 1985, section 11.1), restitution, Coulomb friction and conservation laws.
+#include "lammps_session.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <numeric>
+#include <string>
+#include <tuple>
+#include <vector>
+
+using PDEM::test::LammpsSession;
+using PDEM::test::scratch_path;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+// Steel (physics.md section 5.1).
+constexpr double E_steel = 206e9, nu_steel = 0.28, rho_steel = 7833.0;
+
+struct Hertz {    // closed-form elastic impact of two spheres
+  double m_star, R_star, E_star, v;
+  double overlap() const { return std::pow(15.0 * m_star * v * v / (16.0 * E_star * std::sqrt(R_star)), 0.4); }
+  double force() const { return 4.0 / 3.0 * E_star * std::sqrt(R_star) * std::pow(overlap(), 1.5); }
+  double time() const { return 2.9433 * overlap() / v; }
+};
+
+// Two spheres of radius R on the x axis, gap `gap`, approaching at relative speed v.
+std::string two_spheres(double R, double gap, double v, const std::string &coeff,
+                        const std::string &style = "pdem/hertz/mindlin", const std::string &preamble = "")
+{
+  return fmt::format(R"({6}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
+create_box 1 box
+create_atoms 1 single {0} 0 0 units box
+create_atoms 1 single {1} 0 0 units box
+set group all diameter {2}
+set group all density {3}
+velocity all set 0 0 0 units box
+set atom 1 vx {4}
+set atom 2 vx {5}
+pair_style {7}
+{8}
+fix nve all nve/sphere
+)",
+                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, rho_steel, 0.5 * v, -0.5 * v, preamble, style, coeff);
+}
+
+struct Impact {
+  double max_overlap = 0.0, max_force = 0.0, contact_time = 0.0, v_in = 0.0, v_out = 0.0;
+};
+
+// Steps a two-sphere collision one step at a time and measures it.
+Impact measure_impact(LammpsSession &lmp, double R, double dt, int max_steps)
+{
+  Impact out;
+  lmp.run(fmt::format("timestep {}\nrun 0", dt));
+  auto state = [&]() {
+    const auto x = lmp.gather("x", 3), v = lmp.gather("v", 3), f = lmp.gather("f", 3);
+    return std::make_tuple(2 * R - (x[3] - x[0]), v[0] - v[3], f[3]);
+  };
+  auto [D, vrel, F] = state();
+  out.v_in = vrel;
+  double t = 0.0, t_start = -1.0, D_prev = D;
+  for (int step = 0; step < max_steps; step++) {
+    lmp.run("run 1 pre no post no");
+    if (::testing::Test::HasFailure()) break;
+    t += dt;
+    std::tie(D, vrel, F) = state();
+    if (D > 0.0 && t_start < 0.0) t_start = t - dt * D / (D - D_prev);    // interpolated touch
+    out.max_overlap = std::max(out.max_overlap, D);
+    out.max_force = std::max(out.max_force, F);
+    if (t_start >= 0.0 && D <= 0.0) {
+      out.contact_time = (t - dt * D / (D - D_prev)) - t_start;    // interpolated separation
+      out.v_out = vrel;
+      break;
+    }
+    D_prev = D;
+  }
+  return out;
+}
+
+}    // namespace
+
+// Elastic head-on impact of two steel spheres: overlap, force and duration against Hertz.
+TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
+{
+  const double R = 0.01, v = 1.0;
+  const double m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  const Hertz h{0.5 * m, 0.5 * R, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), v};
+  const double dt = h.time() / 2000.0;
+  LammpsSession lmp;
+  lmp.run(two_spheres(R, 1e-6, v, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)));
+  const Impact got = measure_impact(lmp, R, dt, 4000);
+  if (lmp.rank() == 0)
+    std::printf("Hertz impact: overlap %.5e (theory %.5e), force %.5e N (%.5e), time %.5e s (%.5e)\n",
+                got.max_overlap, h.overlap(), got.max_force, h.force(), got.contact_time, h.time());
+  // 1% at a resolved step (t_c/2000): the sampling error of a maximum is ~(pi/2000)^2/2 ~ 1e-6.
+  EXPECT_NEAR(got.max_overlap, h.overlap(), 0.01 * h.overlap());
+  EXPECT_NEAR(got.max_force, h.force(), 0.01 * h.force());
+  EXPECT_NEAR(got.contact_time, h.time(), 0.01 * h.time());
+  // Elastic: the spheres separate at the speed they met (Verlet error ~ (pi/2000)^2).
+  EXPECT_NEAR(-got.v_out, got.v_in, 1e-4 * got.v_in);
+}
+
+// A DEM sphere hitting a PD point (pair hybrid/overlay with pdem/pmb, atom style hybrid sphere peri):
+// the same two-body Hertz problem with the point's radius, mass and material.
+TEST(PairHertzMindlin, SphereOnPdPointMatchesHertz)
+{
+  const double R = 0.005, r = 0.001, v = 2.0, V = 8 * r * r * r, rho_pd = 2200, E_pd = 22.35e9;
+  LammpsSession lmp;
+  lmp.run(fmt::format(R"(
+units si
+atom_style hybrid sphere peri
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
+create_box 2 box
+create_atoms 1 single {0} 0 0 units box
+create_atoms 2 single {1} 0 0 units box
+set type 1 diameter {2}
+set type 1 volume {3}
+set type 1 mass {4}
+set type 2 diameter {5}
+set type 2 density {6}
+set type 2 volume 1.0
+velocity all set 0 0 0 units box
+set atom 2 vx {7}
+pair_style hybrid/overlay pdem/pmb 0.003 pdem/hertz/mindlin
+pair_coeff 1 1 pdem/pmb E {8} rho {9} s0 1e-3
+pair_coeff 1 1 pdem/hertz/mindlin E {8} nu 0.25
+pair_coeff 2 2 pdem/hertz/mindlin E {10} nu {11}
+pair_coeff 1 2 pdem/hertz/mindlin
+fix nve all nve/sphere
+)",
+                      -(r + 0.5e-6), R + 0.5e-6, 2 * r, V, rho_pd * V, 2 * R, rho_steel, -v, E_pd, rho_pd,
+                      E_steel, nu_steel));
+  const double m_pd = rho_pd * V, m_s = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  const double E_star = 1.0 / ((1 - 0.0625) / E_pd + (1 - nu_steel * nu_steel) / E_steel);
+  const Hertz h{m_pd * m_s / (m_pd + m_s), r * R / (r + R), E_star, v};
+  const Impact got = measure_impact(lmp, 0.5 * (r + R), h.time() / 2000.0, 4000);
+  EXPECT_NEAR(got.max_overlap, h.overlap(), 0.01 * h.overlap());
+  EXPECT_NEAR(got.max_force, h.force(), 0.01 * h.force());
+  EXPECT_NEAR(got.contact_time, h.time(), 0.01 * h.time());
+}
+
+// Damping from a coefficient of restitution: the spheres separate at e times the impact speed.
+// The damping-ratio formula is exact for the Hertz dashpot when the contact ends at D = 0, which
+// is this style's default (the total force may turn tensile at the end of the contact).
+TEST(PairHertzMindlin, RestitutionIsTheRequestedOne)
+{
+  const double R = 0.01, m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  for (double e : {0.3, 0.5, 0.7, 0.9}) {
+    for (double v : {1.0, 10.0}) {
+      const Hertz h{0.5 * m, 0.5 * R, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), v};
+      LammpsSession lmp;
+      lmp.run(two_spheres(R, 1e-6 * v, v, fmt::format("pair_coeff 1 1 E {} nu {} restitution {}", E_steel, nu_steel, e)));
+      const Impact got = measure_impact(lmp, R, h.time() / 2000.0, 6000);
+      // 1%: the dashpot sees half-step velocities (Verlet), an error of order (pi/2000) ~ 2e-3 of it.
+      EXPECT_NEAR(-got.v_out / got.v_in, e, 0.01 * e) << "e = " << e << ", v = " << v;
+    }
+  }
+  // limit_damping clamps the force at zero: the contact ends early, before the dashpot has pulled,
+  // so the spheres leave faster than e (a documented consequence, not an error).
+  const double e = 0.5, v = 1.0;
+  const Hertz h{0.5 * m, 0.5 * R, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), v};
+  LammpsSession lmp;
+  lmp.run(two_spheres(R, 1e-6, v, fmt::format("pair_coeff 1 1 E {} nu {} restitution {}", E_steel, nu_steel, e),
+                      "pdem/hertz/mindlin limit_damping"));
+  lmp.run(fmt::format("timestep {}", h.time() / 2000.0));
+  lmp.run("run 8000");
+  const auto vel = lmp.gather("v", 3);
+  const double e_clamped = (vel[3] - vel[0]) / v;
+  EXPECT_GT(e_clamped, e * 1.02);
+  EXPECT_LT(e_clamped, e * 1.3);
+}
+
+namespace {
+
+// A sphere on a bed (a sphere of radius 100 m, effectively flat, not integrated), under gravity.
+std::string sphere_on_bed(double R, double v0, const std::string &coeff, const std::string &preamble = "")
+{
+  const double Rb = 100.0;
+  const double m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  const double E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), R_star = R * Rb / (R + Rb);
+  const double D_eq = std::pow(m * 9.81 / (4.0 / 3.0 * E_star * std::sqrt(R_star)), 2.0 / 3.0);
+  return fmt::format(R"({7}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -101 101 -101 101 -201 1 units box
+create_box 2 box
+create_atoms 2 single 0 0 {0} units box
+create_atoms 1 single 0 0 {1} units box
+set type 2 diameter {2}
+set type 1 diameter {3}
+set group all density {4}
+velocity all set 0 0 0 units box
+set atom 2 vx {5}
+group ball type 1
+pair_style pdem/hertz/mindlin
+{6}
+fix grav ball gravity 9.81 vector 0 0 -1
+fix nve ball nve/sphere
+)",
+                     -Rb, R - D_eq, 2 * Rb, 2 * R, rho_steel, v0, coeff, preamble);
+}
+
+}    // namespace
+
+// A sphere launched sliding (no spin) on a flat decelerates under Coulomb friction and spins up
+// until it rolls without slipping at v = 5/7 v0 (rigid-body mechanics, I = 2/5 m R^2), reached
+// at t = 2 v0 / (7 mu g).
+TEST(PairHertzMindlin, SlidingSphereStartsRollingAtFiveSevenths)
+{
+  const double R = 0.01, v0 = 1.0, mu = 0.3;
+  LammpsSession lmp;
+  lmp.run(sphere_on_bed(R, v0, fmt::format("pair_coeff * * E {} nu {} restitution 0.5 friction {}", E_steel,
+                                           nu_steel, mu)));
+  const double t_roll = 2.0 * v0 / (7.0 * mu * 9.81);
+  lmp.run("timestep 1e-5");
+  // Half way to t_roll it still slides: v = v0 - mu g t exactly (the normal force is m g).
+  const int half = static_cast<int>(0.5 * t_roll / 1e-5);
+  lmp.run(fmt::format("run {}", half));
+  double vx = lmp.gather("v", 3)[3], wy = lmp.gather("omega", 3)[4];
+  // 1%: the normal force oscillates slightly about m g after the start (damped, restitution 0.5).
+  EXPECT_NEAR(vx, v0 - mu * 9.81 * half * 1e-5, 0.01 * v0);
+  EXPECT_GT(vx - wy * R, 0.1 * v0) << "still sliding";
+  lmp.run(fmt::format("run {}", 3 * half));
+  vx = lmp.gather("v", 3)[3], wy = lmp.gather("omega", 3)[4];
+  if (lmp.rank() == 0) std::printf("rolling: v = %.6f, omega R = %.6f (5/7 v0 = %.6f)\n", vx, wy * R, 5.0 / 7.0 * v0);
+  EXPECT_NEAR(vx, 5.0 / 7.0 * v0, 0.01 * v0);
+  EXPECT_NEAR(wy * R, vx, 0.01 * v0) << "rolls without slipping";
+}
+
+namespace {
+
+// Two spheres pressed to a fixed overlap D0; the second one is dragged sideways at speed u.
+std::string sheared_pair(double R, double D0, double u, double mu, const std::string &preamble = "")
+{
+  return fmt::format(R"({5}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {0} 0 0 units box
+set group all diameter {1}
+set group all density {2}
+group mover id 2
+pair_style pdem/hertz/mindlin
+pair_coeff * * E {3} nu {4} friction {6}
+fix drag mover move linear 0 {7} 0 units box
+timestep 1e-7
+)",
+                     2 * R - D0, 2 * R, rho_steel, E_steel, nu_steel, preamble, mu, u);
+}
+
+}    // namespace
+
+// Mindlin stick then Coulomb slip: F_t = K_t delta while K_t delta < mu F_n, then |F_t| = mu F_n.
+TEST(PairHertzMindlin, StickSlipThresholdIsCoulomb)
+{
+  const double R = 0.01, D0 = 1e-6, u = 0.01, mu = 0.3;
+  const double E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), R_star = 0.5 * R;
+  const double G = E_steel / (2.0 * (1.0 + nu_steel)), G_star = G / (2.0 * (2.0 - nu_steel));
+  const double Fn = 4.0 / 3.0 * E_star * std::sqrt(R_star) * std::pow(D0, 1.5);
+  const double Kt = 8.0 * G_star * std::sqrt(R_star * D0);
+  const double delta_slip = mu * Fn / Kt;
+  LammpsSession lmp;
+  lmp.run(sheared_pair(R, D0, u, mu));
+  lmp.run("run 0");
+  const int steps_to_slip = static_cast<int>(delta_slip / (u * 1e-7));
+  // At a third of the slip displacement: sticking, F_t = K_t delta (delta = u t).
+  // Normal and tangential parts of the force on atom 1, about the current line of centres.
+  auto split = [&]() {
+    const auto x = lmp.gather("x", 3), f = lmp.gather("f", 3);
+    double n[3], d = 0.0;
+    for (int k = 0; k < 3; k++) n[k] = x[k] - x[3 + k], d += n[k] * n[k];
+    double fn = 0.0;
+    for (int k = 0; k < 3; k++) n[k] /= std::sqrt(d), fn += f[k] * n[k];
+    double ft[3];
+    for (int k = 0; k < 3; k++) ft[k] = f[k] - fn * n[k];
+    return std::make_tuple(fn, ft[1], std::sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]));
+  };
+  lmp.run(fmt::format("run {}", steps_to_slip / 3));
+  auto [fn, ft_y, ft] = split();
+  const double delta = u * 1e-7 * (steps_to_slip / 3);
+  // At a third of the slip displacement it sticks: F_t = K_t delta, along the drag (delta = u t).
+  // 0.5%: the history advances with the velocity of the previous half step, an offset of one step
+  // (3/steps_to_slip ~ 1e-3 here).
+  EXPECT_NEAR(ft_y, Kt * delta, 5e-3 * Kt * delta) << "sticking: Mindlin stiffness";
+  // The normal force changes with the overlap by (y/2R)^2 ~ 1e-11: round-off level.
+  EXPECT_NEAR(fn, Fn, 1e-6 * Fn) << "normal force on atom 1";
+  lmp.run(fmt::format("run {}", steps_to_slip));
+  std::tie(fn, ft_y, ft) = split();
+  EXPECT_NEAR(ft, mu * fn, 1e-9 * mu * fn) << "sliding: Coulomb limit";
+  EXPECT_GT(ft_y, 0.0) << "friction on the fixed sphere points along the drag";
+}
+
+// The contact history is keyed by atom ID: re-neighbouring and re-sorting atoms every step in the
+// middle of a contact changes nothing (bitwise, since the same pairs are summed the same way).
+TEST(PairHertzMindlin, HistorySurvivesReneighbouring)
+{
+  const double R = 0.01, D0 = 1e-6, u = 0.01, mu = 0.3;
+  std::vector<double> force[2];
+  for (int k = 0; k < 2; k++) {
+    LammpsSession lmp;
+    lmp.run(sheared_pair(R, D0, u, mu));
+    lmp.run(k == 0 ? "neigh_modify every 1000 delay 0 check no" : "neigh_modify every 1 delay 0 check no\n"
+                                                                  "atom_modify sort 1 0.005");
+    for (int chunk = 0; chunk < 10; chunk++) {
+      lmp.run("run 200");
+      const auto f = lmp.gather("f", 3);
+      force[k].insert(force[k].end(), f.begin(), f.end());
+    }
+  }
+  ASSERT_EQ(force[0].size(), force[1].size());
+  for (size_t n = 0; n < force[0].size(); n++) EXPECT_EQ(force[0][n], force[1][n]) << "sample " << n;
+}
