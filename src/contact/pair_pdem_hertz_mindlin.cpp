@@ -250,7 +250,10 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int *type = atom->type;
   const tagint *tag = atom->tag;
-  const double dt = update->dt;
+  // The force computed while setting up a run must not advance the springs: the step it belongs
+  // to has already advanced them (or a new run repeats the last force evaluation).
+  const bool setup = update->setupflag != 0;
+  const double dt = setup ? 0.0 : update->dt;
   const int inum = list->inum;
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
@@ -298,7 +301,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
                                       dt, history + roll_offset, M);
         for (int k = 0; k < 3; k++) torque[i][k] += M[k];
       }
-      if (HISTORY) {
+      if (HISTORY && !setup) {
         new_partner.push_back(tag[j]);
         new_values.insert(new_values.end(), history, history + nvalues);
       }
@@ -324,7 +327,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
     }
 
     // Replace i's records by the contacts it has now: ended contacts drop out.
-    if (HISTORY) {
+    if (HISTORY && !setup) {
       const int n = static_cast<int>(new_partner.size());
       contacts->ensure_width(n);
       contacts->ncontact[i] = n;

@@ -333,3 +333,193 @@ TEST(PairHertzMindlin, HistorySurvivesReneighbouring)
   ASSERT_EQ(force[0].size(), force[1].size());
   for (size_t n = 0; n < force[0].size(); n++) EXPECT_EQ(force[0][n], force[1][n]) << "sample " << n;
 }
+
+namespace {
+
+// 40 steel spheres (R = 5 mm) converging on the centre of a 0.1 m cloud: many collisions.
+std::string sphere_cloud(const std::string &coeff, const std::string &preamble = "")
+{
+  return fmt::format(R"({1}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.5 0.5 -0.5 0.5 -0.5 0.5 units box
+region cloud sphere 0 0 0 0.05 units box
+create_box 1 box
+create_atoms 1 random 40 4242 cloud overlap 0.0101 units box
+set group all diameter 0.01
+set group all density {2}
+variable vx atom -300*x
+variable vy atom -300*y
+variable vz atom -300*z
+velocity all set v_vx v_vy v_vz units box
+velocity all create 1e21 777 dist gaussian loop geom units box sum yes
+pair_style pdem/hertz/mindlin
+{0}
+fix nve all nve/sphere
+compute ke all ke
+compute rke all erotate/sphere
+compute pe all pe
+thermo_style custom step c_ke c_rke c_pe
+thermo_modify norm no
+timestep 5e-7
+)",
+                     coeff, preamble, rho_steel);
+}
+
+struct Totals {
+  double p[3] = {0, 0, 0}, L[3] = {0, 0, 0}, p_scale = 0, L_scale = 0;
+};
+
+Totals momenta(LammpsSession &lmp)
+{
+  const auto x = lmp.gather("x", 3), v = lmp.gather("v", 3), w = lmp.gather("omega", 3);
+  const auto m = lmp.gather("rmass", 1), r = lmp.gather("radius", 1);
+  Totals t;
+  for (size_t i = 0; i < m.size(); i++) {
+    const double *xi = &x[3 * i], *vi = &v[3 * i], *wi = &w[3 * i];
+    const double I = 0.4 * m[i] * r[i] * r[i];
+    const double c[3] = {xi[1] * vi[2] - xi[2] * vi[1], xi[2] * vi[0] - xi[0] * vi[2], xi[0] * vi[1] - xi[1] * vi[0]};
+    for (int k = 0; k < 3; k++) {
+      t.p[k] += m[i] * vi[k];
+      t.L[k] += m[i] * c[k] + I * wi[k];
+      t.p_scale += m[i] * std::fabs(vi[k]);
+      t.L_scale += m[i] * std::fabs(c[k]) + I * std::fabs(wi[k]);
+    }
+  }
+  return t;
+}
+
+}    // namespace
+
+// Linear and angular momentum (orbital + spin) are conserved to round-off with every effect on:
+// each side of a contact gets exactly opposite forces, and the torques' lever arms add up to the
+// distance of the centres.
+TEST(PairHertzMindlin, MomentumIsConservedWithEveryEffect)
+{
+  LammpsSession lmp;
+  lmp.run(sphere_cloud(fmt::format("pair_coeff * * E {} nu {} restitution 0.6 friction 0.4 rolling 0.05",
+                                   E_steel, nu_steel)));
+  lmp.run("run 0");
+  const double ke0 = lmp.global_compute("ke");
+  const Totals before = momenta(lmp);
+  lmp.run("run 8000");
+  const Totals after = momenta(lmp);
+  EXPECT_LT(lmp.global_compute("ke"), 0.9 * ke0) << "the spheres must collide (damping dissipates)";
+  EXPECT_GT(lmp.global_compute("rke"), 0.0) << "friction must spin the spheres";
+  // 8000 steps of sums of 40 terms: round-off grows to ~1e-13 of the momentum scale at most.
+  for (int k = 0; k < 3; k++) {
+    EXPECT_NEAR(after.p[k], before.p[k], 1e-12 * before.p_scale) << "linear momentum " << k;
+    EXPECT_NEAR(after.L[k], before.L[k], 1e-12 * before.L_scale) << "angular momentum " << k;
+  }
+}
+
+// With every dissipative effect off (no damping, no friction) the total energy, kinetic plus
+// Hertz elastic energy, is conserved.
+TEST(PairHertzMindlin, EnergyIsConservedWithoutDissipation)
+{
+  LammpsSession lmp;
+  lmp.run(sphere_cloud(fmt::format("pair_coeff * * E {} nu {}", E_steel, nu_steel)));
+  lmp.run("run 0");
+  const double e0 = lmp.global_compute("ke") + lmp.global_compute("pe");
+  double lowest_ke = lmp.global_compute("ke");
+  for (int chunk = 0; chunk < 80; chunk++) {
+    lmp.run("run 100");
+    lowest_ke = std::min(lowest_ke, lmp.global_compute("ke"));
+    const double e = lmp.global_compute("ke") + lmp.global_compute("pe");
+    // dt = 5e-7 s resolves a 5 mm steel contact (t_c ~ 3e-5 s at 3 m/s) by ~60 steps: Verlet's
+    // energy error is bounded by ~(omega dt)^2/8 of the contact energy, < 1e-3 of the total.
+    EXPECT_NEAR(e, e0, 1e-3 * e0) << "after " << 100 * (chunk + 1) << " steps";
+  }
+  EXPECT_LT(lowest_ke, 0.999 * e0) << "the spheres must collide";
+}
+
+namespace {
+
+// Positions, velocities and spins keyed by the initial position (IDs depend on the rank count).
+std::vector<double> keyed_state(LammpsSession &lmp, const std::vector<double> &x0)
+{
+  const auto x = lmp.gather("x", 3), v = lmp.gather("v", 3), w = lmp.gather("omega", 3);
+  const size_t n = x0.size() / 3;
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::make_tuple(x0[3 * a], x0[3 * a + 1], x0[3 * a + 2]) <
+        std::make_tuple(x0[3 * b], x0[3 * b + 1], x0[3 * b + 2]);
+  });
+  std::vector<double> out;
+  for (size_t i : order)
+    for (const auto *a : {&x, &v, &w})
+      for (int k = 0; k < 3; k++) out.push_back((*a)[3 * i + k]);
+  return out;
+}
+
+double largest_difference(const std::vector<double> &a, const std::vector<double> &b)
+{
+  double worst = 0.0;
+  for (size_t k = 0; k < a.size(); k++) worst = std::max(worst, std::fabs(a[k] - b[k]));
+  return worst;
+}
+
+const std::string all_effects = fmt::format("pair_coeff * * E {} nu {} restitution 0.6 friction 0.4 rolling 0.05",
+                                            E_steel, nu_steel);
+
+}    // namespace
+
+// The colliding cloud with every effect on, on 1 and 2 ranks, newton on and off. Round-off
+// differs (other summation order), and collisions amplify it; 1e-9 of the ~1 m/s, 0.1 m scales
+// is far below any physical difference and far above what 3000 steps of round-off can reach.
+TEST(PairHertzMindlin, OneAndTwoRanksAgree)
+{
+  int np = 1, me = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_hertz_mindlin_np2)";
+  std::vector<double> serial;
+  if (me == 0) {
+    LammpsSession one(PDEM_PLUGIN_FILE, MPI_COMM_SELF);
+    one.run(sphere_cloud(all_effects));
+    const auto x0 = one.gather("x", 3);
+    one.run("run 3000");
+    serial = keyed_state(one, x0);
+  }
+  for (const char *newton : {"newton on", "newton off"}) {
+    LammpsSession two;
+    two.run(sphere_cloud(all_effects, std::string(newton) + "\nprocessors 2 1 1"));
+    const auto x0 = two.gather("x", 3);
+    two.run("run 3000");
+    const auto parallel = keyed_state(two, x0);
+    if (me == 0) {
+      std::printf("1 vs 2 ranks (%s): largest difference %.3e\n", newton, largest_difference(serial, parallel));
+      EXPECT_LE(largest_difference(serial, parallel), 1e-9) << newton;
+    }
+  }
+}
+
+// write_restart in the middle of contacts and read_restart continue as the unbroken run: the
+// contact history (tangential and rolling springs) comes back from the restart file.
+TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
+{
+  const std::string file = scratch_path("contact.restart");
+  std::vector<double> straight, x0;
+  {
+    LammpsSession lmp;
+    lmp.run(sphere_cloud(all_effects));
+    x0 = lmp.gather("x", 3);
+    lmp.run("run 4000\nwrite_restart " + file + "\nrun 1500");
+    straight = keyed_state(lmp, x0);
+  }
+  LammpsSession lmp;
+  lmp.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0");
+  // Contacts are under way at the split, or the test would prove nothing.
+  EXPECT_GT(lmp.thermo("pe"), 0.0) << "no contact at the restart point";
+  lmp.run("run 1500");
+  // Same ranks, but atoms come back in another local order: round-off only.
+  EXPECT_LE(largest_difference(straight, keyed_state(lmp, x0)), 1e-9);
+  // Without the history the run differs visibly: prove the comparison can fail.
+  LammpsSession fresh;
+  fresh.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0\nunfix PDEM_CONTACTS\nrun 1500");
+  EXPECT_GT(largest_difference(straight, keyed_state(fresh, x0)), 1e-7);
+}
