@@ -523,3 +523,164 @@ TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
   fresh.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0\nunfix PDEM_CONTACTS\nrun 1500");
   EXPECT_GT(largest_difference(straight, keyed_state(fresh, x0)), 1e-7);
 }
+
+// PD points that share an intact bond never touch through the contact style; once the bond is
+// broken (fragments) they do, when the deck covers PD-PD pairs.
+TEST(PairHertzMindlin, BondedPdPointsDoNotTouchBrokenOnesDo)
+{
+  const double r = 0.0005, V = 8 * r * r * r, rho = 2200, E = 22.35e9;
+  auto scene = [&](double s0) {
+    return fmt::format(R"(
+units si
+atom_style hybrid sphere peri
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {0} 0 0 units box
+set type 1 diameter {1}
+set type 1 volume {2}
+set type 1 mass {3}
+pair_style hybrid/overlay pdem/pmb 0.0015 partial_volume no pdem/hertz/mindlin
+pair_coeff 1 1 pdem/pmb E {4} rho {5} s0 {6}
+pair_coeff 1 1 pdem/hertz/mindlin E {4} nu 0.25
+fix nve all nve
+run 0
+)",
+                       2 * r, 2 * r, V, rho * V, E, rho, s0);
+  };
+  const double c = 12.0 * E / (pi * std::pow(0.0015, 4));
+  const double D = 1e-6;    // push the points together by 1 um
+  for (double s0 : {1.0, 1e-4}) {
+    LammpsSession lmp;
+    lmp.run(scene(s0));
+    // s0 = 1e-4: first pull the bond apart so that it breaks, then push the points together.
+    if (s0 < 1.0) lmp.run(fmt::format("set atom 2 x {}\nrun 0", 2 * r * 1.01));
+    lmp.run(fmt::format("set atom 2 x {:.17g}\nrun 0", 2 * r - D));
+    const double fx = lmp.gather("f", 3)[0];
+    const double bond = -c * (D / (2 * r)) * V * V;    // compressed bond pushes atom 1 to -x
+    const double E_star = E / (2 * (1 - 0.0625));
+    const double hertz = -4.0 / 3.0 * E_star * std::sqrt(0.5 * r) * std::pow(D, 1.5);
+    if (s0 == 1.0)
+      EXPECT_NEAR(fx, bond, 1e-9 * std::fabs(bond)) << "bonded: bond force only";
+    else
+      EXPECT_NEAR(fx, hertz, 1e-9 * std::fabs(hertz)) << "broken: Hertz contact only";
+  }
+}
+
+// Every malformed argument gives a LAMMPS error that names what is wrong.
+TEST(PairHertzMindlin, BadInputGivesClearErrors)
+{
+  const std::string scene = R"(
+units si
+atom_style sphere
+atom_modify map array
+region box block 0 1 0 1 0 1 units box
+create_box 2 box
+create_atoms 1 single 0.5 0.5 0.5 units box
+comm_modify vel yes
+)";
+  const std::string good = "E 206e9 nu 0.28";
+  struct Case {
+    std::string commands, expected;
+  };
+  const std::vector<Case> cases = {
+      {"pair_style pdem/hertz/mindlin fast", "unknown keyword 'fast' (known: limit_damping)"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E abc nu 0.3", "keyword E expects a number"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E -5 nu 0.3", "keyword E expects a positive number"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E 1e9 nu 0.7", "keyword nu expects a Poisson's ratio in (-1, 0.5)"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E 1e9", "needs E and nu"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 nu 0.3", "needs E and nu"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " G -1", "keyword G expects a positive number"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " restitution 0", "keyword restitution expects a number in (0,1]"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " restitution 1.5", "keyword restitution expects a number in (0,1]"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " restitution", "keyword restitution needs a value"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " damping -0.1", "keyword damping expects a number >= 0"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " restitution 0.5 damping 0.2", "restitution or damping, not both"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " tangential_damping x", "keyword tangential_damping expects a number"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " friction -1", "keyword friction expects a number >= 0"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " rolling nan", "keyword rolling expects"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " sticky 1", "unknown keyword 'sticky'"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 2 E 1e9 nu 0.3", "E, nu and G belong to one type"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + "\nrun 0", "All pair coeffs are not set"},
+      {"comm_modify vel no\npair_style pdem/hertz/mindlin\npair_coeff * * " + good + "\nrun 0", "needs ghost velocities"},
+  };
+  for (const auto &c : cases) {
+    LammpsSession lmp;
+    lmp.run(scene);
+    const std::string err = lmp.error_of(c.commands);
+    EXPECT_NE(err.find(c.expected), std::string::npos) << "commands: " << c.commands << "\n got: " << err;
+  }
+  LammpsSession lmp;
+  const std::string err = lmp.error_of("units si\natom_style atomic\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
+                                       "create_atoms 1 single 0.5 0.5 0.5\nmass 1 1\ncomm_modify vel yes\n"
+                                       "pair_style pdem/hertz/mindlin\npair_coeff * * " + good + "\nrun 0");
+  EXPECT_NE(err.find("use 'atom_style sphere'"), std::string::npos) << err;
+}
+
+// A two-sphere clump (fix rigid/small) hits a free sphere off its axis: the clump receives the
+// contact forces and torques of its spheres, so linear momentum is conserved to round-off and,
+// with an elastic contact, the kinetic energy (translation + rotation) comes back.
+TEST(PairHertzMindlin, RigidClumpGetsConsistentForceAndTorque)
+{
+  const double R = 0.005;
+  LammpsSession lmp;
+  lmp.run(fmt::format(R"(
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+fix mol all property/atom mol ghost yes
+region box block -0.2 0.2 -0.2 0.2 -0.2 0.2 units box
+create_box 1 box
+create_atoms 1 single -0.02 0 0 units box
+create_atoms 1 single -0.02 {0} 0 units box
+create_atoms 1 single 0.0 {1} 0 units box
+set group all diameter {2}
+set group all density {3}
+set atom 1*2 mol 1
+set atom 3 mol 2
+group clump id 1 2
+group ball id 3
+velocity clump set 1.0 0 0 units box
+pair_style pdem/hertz/mindlin
+pair_coeff * * E {4} nu {5} friction 0.3
+neigh_modify exclude molecule/intra clump
+fix rig clump rigid/small molecule
+fix nve ball nve/sphere
+compute ke_ball ball ke
+compute rke_ball ball erotate/sphere
+compute ke_clump clump ke/rigid rig
+compute rke_clump clump erotate/rigid rig
+thermo_style custom step c_ke_ball c_rke_ball c_ke_clump c_rke_clump
+thermo_modify norm no
+timestep 2e-7
+run 0
+)",
+                      2 * R, 1.5 * R, 2 * R, rho_steel, E_steel, nu_steel));
+  auto totals = [&]() {
+    const auto v = lmp.gather("v", 3), m = lmp.gather("rmass", 1);
+    double p = 0.0, scale = 0.0;
+    for (size_t i = 0; i < m.size(); i++) p += m[i] * v[3 * i], scale += m[i] * std::fabs(v[3 * i]);
+    // The clump's energy from its rigid-body motion (its atoms' velocities would count rotation twice).
+    const double e = lmp.global_compute("ke_ball") + lmp.global_compute("rke_ball") + lmp.global_compute("ke_clump") +
+        lmp.global_compute("rke_clump");
+    return std::make_tuple(p, scale, e);
+  };
+  const auto [p0, scale, e0] = totals();
+  lmp.run("run 100000");
+  const auto [p1, scale1, e1] = totals();
+  const auto v = lmp.gather("v", 3);
+  EXPECT_GT(v[6], 0.1) << "the ball must have been hit";
+  EXPECT_GT(lmp.global_compute("rke_clump"), 1e-6 * e0) << "an off-axis hit must spin the clump";
+  EXPECT_NEAR(p1, p0, 1e-12 * scale);
+  // Friction dissipates only while the contact slides; the energy lost is bounded by the work of
+  // lambda F_n over the slip, here well below 5% of the kinetic energy, and it cannot grow beyond
+  // the integrators' error: velocity Verlet over a contact resolved by ~130 steps,
+  // ~(pi/130)^2/4 = 1.5e-4, plus that of the rigid-body rotation update; 1e-3 bounds both.
+  EXPECT_LE(e1, e0 * (1.0 + 1e-3));
+  EXPECT_GT(e1, 0.95 * e0);
+}
