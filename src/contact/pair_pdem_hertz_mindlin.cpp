@@ -118,17 +118,35 @@ void PairHertzMindlin::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   const ArgReader args{error, lmp, "pair_coeff (pdem/hertz/mindlin)"};
+  bool covers_diagonal = false;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) covers_diagonal |= (i == j);
+  const bool single_pair = !covers_diagonal && ilo == ihi && jlo == jhi;
+
+  // E, nu, G are properties of a type. On a line for one pair I J they may take two values,
+  // type I's then type J's (one value: both types). `second` receives the second value or NaN.
+  auto material = [&](int &iarg, Range range, const char *meaning, double &second) {
+    const double first = args.number(narg, arg, iarg, range, meaning);
+    second = not_given;
+    if (single_pair && iarg + 2 < narg && utils::is_double(arg[iarg + 2])) {
+      second = args.number(narg, arg, iarg + 1, range, meaning);
+      iarg++;
+    }
+    return first;
+  };
   double E = not_given, nu = not_given, G = not_given, e = not_given, psi = not_given, psi_tan = not_given;
+  double E2 = not_given, nu2 = not_given, G2 = not_given;
   double mu = not_given, mu_roll = not_given;
   for (int iarg = 2; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (key == "E") E = args.number(narg, arg, iarg, Range::Positive, "Young's modulus, pressure units");
+    if (key == "E") E = material(iarg, Range::Positive, "Young's modulus, pressure units", E2);
     else if (key == "nu") {
-      nu = args.number(narg, arg, iarg, Range::Any, "Poisson's ratio");
-      if (!(nu > -1.0 && nu < 0.5))
-        error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): keyword nu expects a Poisson's ratio in (-1, 0.5), "
-                          "got {}", arg[iarg + 1]);
-    } else if (key == "G") G = args.number(narg, arg, iarg, Range::Positive, "shear modulus, pressure units");
+      nu = material(iarg, Range::Any, "Poisson's ratio", nu2);
+      for (double value : {nu, nu2})
+        if (given(value) && !(value > -1.0 && value < 0.5))
+          error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): keyword nu expects a Poisson's ratio in (-1, 0.5), "
+                            "got {}", value);
+    } else if (key == "G") G = material(iarg, Range::Positive, "shear modulus, pressure units", G2);
     else if (key == "restitution") e = args.number(narg, arg, iarg, Range::UnitInterval, "coefficient of restitution");
     else if (key == "damping") psi = args.number(narg, arg, iarg, Range::NonNegative, "normal damping ratio psi_n");
     else if (key == "tangential_damping")
@@ -141,25 +159,30 @@ void PairHertzMindlin::coeff(int narg, char **arg)
   }
   if (given(e) && given(psi))
     error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): give restitution or damping, not both");
+  // A wildcard line that covers types' own pairs (e.g. * *) gives those types the material.
+  if ((given(E) || given(nu) || given(G)) && !covers_diagonal && !single_pair)
+    error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): E, nu and G belong to types; give them on a line for "
+                      "one type (I I) or one pair (I J, with one value for both types or two values, I's then J's)");
 
-  bool covers_diagonal = false;
-  for (int i = ilo; i <= ihi; i++)
-    for (int j = std::max(jlo, i); j <= jhi; j++) covers_diagonal |= (i == j);
-  if ((given(E) || given(nu) || given(G)) && !covers_diagonal)
-    error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): E, nu and G belong to one type; give them with "
-                      "pair_coeff I I (a pair I J takes restitution, damping, tangential_damping, friction, rolling)");
+  // Type materials first, so that an I I line can be checked for completeness.
+  auto set_material = [&](int t, double Et, double nut, double Gt) {
+    if (given(Et)) youngs[t] = Et;
+    if (given(nut)) poisson[t] = nut;
+    if (given(Gt)) shear[t] = Gt;
+  };
+  if (single_pair) {
+    set_material(ilo, E, nu, G);
+    set_material(jlo, given(E2) ? E2 : E, given(nu2) ? nu2 : nu, given(G2) ? G2 : G);
+  } else {
+    for (int t = std::max(ilo, jlo); t <= std::min(ihi, jhi); t++) set_material(t, E, nu, G);
+  }
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     for (int j = std::max(jlo, i); j <= jhi; j++) {
-      if (i == j) {
-        if (given(E)) youngs[i] = E;
-        if (given(nu)) poisson[i] = nu;
-        if (given(G)) shear[i] = G;
-        if (!given(youngs[i]) || !given(poisson[i]))
-          error->all(FLERR, "pair_coeff (pdem/hertz/mindlin) for type {0} {0} needs E and nu, e.g. "
-                            "'pair_coeff {0} {0} E 206e9 nu 0.28 restitution 0.8 friction 0.3'", i);
-      }
+      if (i == j && (!given(youngs[i]) || !given(poisson[i])))
+        error->all(FLERR, "pair_coeff (pdem/hertz/mindlin) for type {0} {0} needs E and nu, e.g. "
+                          "'pair_coeff {0} {0} E 206e9 nu 0.28 restitution 0.8 friction 0.3'", i);
       restitution_in[i][j] = e;
       damping_in[i][j] = psi;
       tangential_damping_in[i][j] = psi_tan;
@@ -174,6 +197,11 @@ void PairHertzMindlin::coeff(int narg, char **arg)
 
 void PairHertzMindlin::derive_pair(int i, int j)
 {
+  for (int t : {i, j})
+    if (!given(youngs[t]) || !given(poisson[t]))
+      error->all(FLERR, "Pair pdem/hertz/mindlin: type {} touches type {} but has no E and nu; give them on a "
+                        "pair_coeff line with that type, e.g. 'pair_coeff {} {} E 70e9 380e9 nu 0.25 0.23'",
+                 t, t == i ? j : i, i, j);
   const double gi = given(shear[i]) ? shear[i] : laws::shear_modulus_from(youngs[i], poisson[i]);
   const double gj = given(shear[j]) ? shear[j] : laws::shear_modulus_from(youngs[j], poisson[j]);
   e_star[i][j] = e_star[j][i] = laws::effective_modulus(youngs[i], poisson[i], youngs[j], poisson[j]);

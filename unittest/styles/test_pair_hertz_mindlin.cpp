@@ -113,7 +113,8 @@ TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
 }
 
 // A DEM sphere hitting a PD point (pair hybrid/overlay with pdem/pmb, atom style hybrid sphere peri):
-// the same two-body Hertz problem with the point's radius, mass and material.
+// the same two-body Hertz problem with the point's radius, mass and material. PD-PD contact is
+// off; the PD type's material is given on the 1 2 line (two values: type 1's, type 2's).
 TEST(PairHertzMindlin, SphereOnPdPointMatchesHertz)
 {
   const double R = 0.005, r = 0.001, v = 2.0, V = 8 * r * r * r, rho_pd = 2200, E_pd = 22.35e9;
@@ -138,9 +139,8 @@ velocity all set 0 0 0 units box
 set atom 2 vx {7}
 pair_style hybrid/overlay pdem/pmb 0.003 pdem/hertz/mindlin
 pair_coeff 1 1 pdem/pmb E {8} rho {9} s0 1e-3
-pair_coeff 1 1 pdem/hertz/mindlin E {8} nu 0.25
 pair_coeff 2 2 pdem/hertz/mindlin E {10} nu {11}
-pair_coeff 1 2 pdem/hertz/mindlin
+pair_coeff 1 2 pdem/hertz/mindlin E {8} {10} nu 0.25 {11}
 fix nve all nve/sphere
 )",
                       -(r + 0.5e-6), R + 0.5e-6, 2 * r, V, rho_pd * V, 2 * R, rho_steel, -v, E_pd, rho_pd,
@@ -578,7 +578,7 @@ units si
 atom_style sphere
 atom_modify map array
 region box block 0 1 0 1 0 1 units box
-create_box 2 box
+create_box 3 box
 create_atoms 1 single 0.5 0.5 0.5 units box
 comm_modify vel yes
 )";
@@ -603,7 +603,10 @@ comm_modify vel yes
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " friction -1", "keyword friction expects a number >= 0"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " rolling nan", "keyword rolling expects"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + " sticky 1", "unknown keyword 'sticky'"},
-      {"pair_style pdem/hertz/mindlin\npair_coeff 1 2 E 1e9 nu 0.3", "E, nu and G belong to one type"},
+      {"pair_style pdem/hertz/mindlin\npair_coeff 1 2*3 E 1e9 nu 0.3", "E, nu and G belong to types"},
+      {"pair_style hybrid pdem/hertz/mindlin zero 1.0\npair_coeff * * zero\npair_coeff 2 2 pdem/hertz/mindlin " +
+           good + "\npair_coeff 1 2 pdem/hertz/mindlin friction 0.3\nrun 0",
+       "type 1 touches type 2 but has no E and nu"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + "\nrun 0", "All pair coeffs are not set"},
       {"comm_modify vel no\npair_style pdem/hertz/mindlin\npair_coeff * * " + good + "\nrun 0", "needs ghost velocities"},
   };
