@@ -12,24 +12,15 @@ using namespace LAMMPS_NS;
 
 namespace PDEM {
 
-FixContacts::FixContacts(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+FixContacts::FixContacts(LAMMPS *lmp, int narg, char **arg) : FixPerAtomRecords(lmp, narg, arg)
 {
-  if (narg != 3) error->all(FLERR, "Illegal fix {} command: it takes no arguments", style);
-  restart_global = 1;
-  restart_peratom = 1;
-  create_attribute = 1;
-  maxexchange_dynamic = 1;
   maxexchange = 1;
   grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
 }
 
 FixContacts::~FixContacts()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
   memory->destroy(ncontact);
   memory->destroy(partner);
   memory->destroy(values);
@@ -116,32 +107,14 @@ int FixContacts::unpack_exchange(int i, double *buf)
 
 void FixContacts::write_restart(FILE *fp)
 {
-  if (comm->me != 0) return;
-  double list[2] = {(double) width, (double) nvalues};
-  int size = sizeof(list);
-  fwrite(&size, sizeof(int), 1, fp);
-  fwrite(list, sizeof(double), 2, fp);
+  const double state[2] = {(double) width, (double) nvalues};
+  write_global(fp, state, 2);
 }
 
 void FixContacts::restart(char *buf)
 {
   auto *list = reinterpret_cast<double *>(buf);
   reallocate(std::max(width, static_cast<int>(list[0])), static_cast<int>(list[1]));
-}
-
-int FixContacts::pack_restart(int i, double *buf)
-{
-  const int m = pack_exchange(i, buf + 1);
-  buf[0] = m + 1;
-  return m + 1;
-}
-
-void FixContacts::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  unpack_exchange(nlocal, &extra[nlocal][m + 1]);
 }
 
 int FixContacts::size_restart(int i) { return 2 + ncontact[i] * (1 + nvalues); }

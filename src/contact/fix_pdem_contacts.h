@@ -7,15 +7,14 @@
 #ifndef PDEM_FIX_CONTACTS_H
 #define PDEM_FIX_CONTACTS_H
 
-#include "fix.h"
+#include "common/fix_peratom_records.h"
 
 namespace PDEM {
 
-class FixContacts : public LAMMPS_NS::Fix {
+class FixContacts : public FixPerAtomRecords {
  public:
   FixContacts(LAMMPS_NS::LAMMPS *, int, char **);
   ~FixContacts() override;
-  int setmask() override { return 0; }
 
   // Number of doubles per contact; set by the pair style before the first run.
   void set_values_per_contact(int n);
@@ -38,8 +37,6 @@ class FixContacts : public LAMMPS_NS::Fix {
   int unpack_exchange(int, double *) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;

@@ -12,18 +12,11 @@ using namespace LAMMPS_NS;
 
 namespace PDEM {
 
-FixBonds::FixBonds(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+FixBonds::FixBonds(LAMMPS *lmp, int narg, char **arg) : FixPerAtomRecords(lmp, narg, arg)
 {
-  if (narg != 3) error->all(FLERR, "Illegal fix {} command: it takes no arguments", style);
-  restart_global = 1;
-  restart_peratom = 1;
-  create_attribute = 1;       // atoms created later start with an empty family
-  maxexchange_dynamic = 1;    // the width is known only once the families are built
   maxexchange = values_per_atom(0);
 
   grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
 }
 
@@ -35,8 +28,6 @@ void FixBonds::set_arrays(int i)
 
 FixBonds::~FixBonds()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
   memory->destroy(npartner);
   memory->destroy(partner);
   memory->destroy(ref_length);
@@ -146,11 +137,8 @@ int FixBonds::unpack_exchange(int i, double *buf)
 
 void FixBonds::write_restart(FILE *fp)
 {
-  if (comm->me != 0) return;
-  double list[3] = {built ? 1.0 : 0.0, (double) max_partners, has_plastic_set ? 1.0 : 0.0};
-  int size = sizeof(list);
-  fwrite(&size, sizeof(int), 1, fp);
-  fwrite(list, sizeof(double), 3, fp);
+  const double state[3] = {built ? 1.0 : 0.0, (double) max_partners, has_plastic_set ? 1.0 : 0.0};
+  write_global(fp, state, 3);
 }
 
 void FixBonds::restart(char *buf)
@@ -158,22 +146,6 @@ void FixBonds::restart(char *buf)
   auto *list = reinterpret_cast<double *>(buf);
   set_width(static_cast<int>(list[1]), list[2] != 0.0);
   built = list[0] != 0.0;
-}
-
-int FixBonds::pack_restart(int i, double *buf)
-{
-  // LAMMPS convention: the first value counts all values of this fix for the atom.
-  const int m = pack_exchange(i, buf + 1);
-  buf[0] = m + 1;
-  return m + 1;
-}
-
-void FixBonds::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  unpack_exchange(nlocal, &extra[nlocal][m + 1]);
 }
 
 int FixBonds::size_restart(int i) { return 1 + values_per_atom(npartner[i]); }

@@ -7,15 +7,14 @@
 #ifndef PDEM_FIX_BONDS_H
 #define PDEM_FIX_BONDS_H
 
-#include "fix.h"
+#include "common/fix_peratom_records.h"
 
 namespace PDEM {
 
-class FixBonds : public LAMMPS_NS::Fix {
+class FixBonds : public FixPerAtomRecords {
  public:
   FixBonds(LAMMPS_NS::LAMMPS *, int, char **);
   ~FixBonds() override;
-  int setmask() override { return 0; }    // no per-step work of its own
 
   // Sizes the per-bond arrays once families are known; keeps any existing content.
   void set_width(int max_partners, bool with_plastic_set);
@@ -27,8 +26,6 @@ class FixBonds : public LAMMPS_NS::Fix {
   int unpack_exchange(int, double *) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;
