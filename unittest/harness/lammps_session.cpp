@@ -42,7 +42,8 @@ std::string LammpsSession::last_error()
   return buffer;
 }
 
-void LammpsSession::run(const std::string &commands)
+// Runs commands line by line up to the first error; returns its message ("" if none came).
+std::string LammpsSession::execute(const std::string &commands)
 {
   std::istringstream in(commands);
   std::string line;
@@ -50,24 +51,27 @@ void LammpsSession::run(const std::string &commands)
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     lammps_command(lmp, line.c_str());
     const std::string err = last_error();
-    if (!err.empty()) {
-      ADD_FAILURE() << "LAMMPS command failed: " << line << "\n  " << err;
-      return;
-    }
-  }
-}
-
-std::string LammpsSession::error_of(const std::string &commands)
-{
-  std::istringstream in(commands);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    lammps_command(lmp, line.c_str());
-    const std::string err = last_error();
-    if (!err.empty()) return err;
+    if (!err.empty()) return "in '" + line + "':\n  " + err;
   }
   return "";
+}
+
+void LammpsSession::run(const std::string &commands)
+{
+  const std::string err = execute(commands);
+  if (!err.empty()) ADD_FAILURE() << "LAMMPS command failed " << err;
+}
+
+std::string LammpsSession::error_of(const std::string &commands) { return execute(commands); }
+
+void expect_errors(const std::string &scene, const std::vector<ExpectedError> &cases)
+{
+  for (const auto &c : cases) {
+    LammpsSession lmp;
+    lmp.run(scene);
+    const std::string err = lmp.error_of(c.commands);
+    EXPECT_NE(err.find(c.expected), std::string::npos) << "commands: " << c.commands << "\n got: " << err;
+  }
 }
 
 double LammpsSession::thermo(const std::string &keyword) { return lammps_get_thermo(lmp, keyword.c_str()); }

@@ -37,7 +37,15 @@ class LammpsSession {
   void *lmp = nullptr;
   int me = 0, np = 1;
   std::string last_error();
+  std::string execute(const std::string &commands);
 };
+
+// Bad-input checks: each case runs in a fresh session after `scene` and must fail with a message
+// that contains `expected`.
+struct ExpectedError {
+  std::string commands, expected;
+};
+void expect_errors(const std::string &scene, const std::vector<ExpectedError> &cases);
 
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);

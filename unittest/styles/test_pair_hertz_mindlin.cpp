@@ -583,10 +583,7 @@ create_atoms 1 single 0.5 0.5 0.5 units box
 comm_modify vel yes
 )";
   const std::string good = "E 206e9 nu 0.28";
-  struct Case {
-    std::string commands, expected;
-  };
-  const std::vector<Case> cases = {
+  PDEM::test::expect_errors(scene, {
       {"pair_style pdem/hertz/mindlin fast", "unknown keyword 'fast' (known: limit_damping)"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E abc nu 0.3", "keyword E expects a number"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E -5 nu 0.3", "keyword E expects a positive number"},
@@ -609,13 +606,7 @@ comm_modify vel yes
        "type 1 touches type 2 but has no E and nu"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 " + good + "\nrun 0", "All pair coeffs are not set"},
       {"comm_modify vel no\npair_style pdem/hertz/mindlin\npair_coeff * * " + good + "\nrun 0", "needs ghost velocities"},
-  };
-  for (const auto &c : cases) {
-    LammpsSession lmp;
-    lmp.run(scene);
-    const std::string err = lmp.error_of(c.commands);
-    EXPECT_NE(err.find(c.expected), std::string::npos) << "commands: " << c.commands << "\n got: " << err;
-  }
+  });
   LammpsSession lmp;
   const std::string err = lmp.error_of("units si\natom_style atomic\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
                                        "create_atoms 1 single 0.5 0.5 0.5\nmass 1 1\ncomm_modify vel yes\n"

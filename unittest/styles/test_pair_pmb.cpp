@@ -452,10 +452,7 @@ TEST(PairPMB, BadInputGivesClearErrors)
 {
   const std::string scene = block(0.001, 3, 3, 3, "pdem/pmb 0.003", "", "s s s", 2);
   const std::string good = fmt::format("E {} rho {} s0 1e-3", E, rho);
-  struct Case {
-    std::string commands, expected;
-  };
-  const std::vector<Case> cases = {
+  PDEM::test::expect_errors(scene, {
       {"pair_style pdem/pmb", "expected 'pair_style pdem/pmb <horizon>"},
       {"pair_style pdem/pmb -1", "horizon (first argument) must be a positive length"},
       {"pair_style pdem/pmb abc", "horizon (first argument) must be a positive length, got 'abc'"},
@@ -476,13 +473,7 @@ TEST(PairPMB, BadInputGivesClearErrors)
       {"pair_coeff 1 3 " + good, "Numeric index 3 is out of bounds"},
       {"pair_coeff 1 1 " + good + "\nrun 0", "All pair coeffs are not set"},
       {"pair_coeff * * " + good + "\nset group all mass 1.0\nrun 0", "has mass 1 but rho*volume"},
-  };
-  for (const auto &c : cases) {
-    LammpsSession lmp;
-    lmp.run(scene);
-    const std::string err = lmp.error_of(c.commands);
-    EXPECT_NE(err.find(c.expected), std::string::npos) << "commands: " << c.commands << "\n got: " << err;
-  }
+  });
   // Atom style and map.
   {
     LammpsSession lmp;
