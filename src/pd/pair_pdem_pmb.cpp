@@ -494,8 +494,18 @@ void PairPMB::break_bond(int i, ListedBond &bond)
   bond.crit_stretch = unbounded;
 }
 
-template <bool EV, bool PLASTIC> void PairPMB::eval()
+// TALLY: what the step asks for besides forces.
+//   none       forces only
+//   global     total energy (per bond: 1/2 k xi s^2) and global virial; the virial of bonds with two
+//              local ends is taken from sum_i x_i (x) f_i over local atoms afterwards, so the bond
+//              loop pays only for the bonds to ghosts
+//   per_atom   exact per-bond tallies into eatom/vatom (and the globals)
+enum class Tally { none, global, per_atom };
+
+template <int TALLY, bool PLASTIC> void PairPMB::eval()
 {
+  constexpr bool ENERGY = TALLY != int(Tally::none);
+  constexpr bool PER_ATOM = TALLY == int(Tally::per_atom);
   // x and f are contiguous nmax x 3 blocks: index them flat to save a pointer load per access.
   const double *const x = atom->x[0];
   double *const f = atom->f[0];
@@ -503,10 +513,12 @@ template <bool EV, bool PLASTIC> void PairPMB::eval()
   const int *type = atom->type;
   double **plastic_set = bonds->plastic_set;
   ListedBond *list = bond_list.data();
-  // Tallies in locals: members would be reloaded after every store through f.
-  double energy_sum = 0.0, vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const bool want_energy = eflag_either, want_virial = vflag_either;
   const bool per_atom_energy = eflag_atom, per_atom_virial = vflag_atom;
+
+  // Tallies live in locals: members would be reloaded after every store through f.
+  double energy_sum = 0.0, vghost[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  if (TALLY == int(Tally::global) && want_virial) force_before.assign(f, f + 3 * nlocal);
 
   for (int i = 0; i < nlocal; i++) {
     const int end = first_bond[i + 1];
@@ -542,29 +554,33 @@ template <bool EV, bool PLASTIC> void PairPMB::eval()
         f[3 * j + 1] -= fr * dy;
         f[3 * j + 2] -= fr * dz;
       }
-      if (EV) {
+      if (ENERGY) {
         // A ghost-listed bond is also evaluated by the partner's rank: each tallies half.
         const double share = local_pair ? 1.0 : 0.5;
-        if (want_energy) {
-          // 1/2 k s^2 xi, with k xi kept per bond so that no division is needed here.
-          const double w = laws::bond_energy(bond.stiffness_length, s_el, 1.0);
-          energy_sum += share * w;
+        // 1/2 k s^2 xi, with k xi kept per bond so that no division is needed here.
+        const double w = laws::bond_energy(bond.stiffness_length, s_el, 1.0);
+        energy_sum += share * w;
+        if (PER_ATOM) {
           if (per_atom_energy) {
             eatom[i] += 0.5 * w;
             if (local_pair) eatom[j] += 0.5 * w;
           }
-        }
-        if (want_virial) {
-          const double sf = -share * fr;
-          vsum[0] += sf * dx * dx, vsum[1] += sf * dy * dy, vsum[2] += sf * dz * dz;
-          vsum[3] += sf * dx * dy, vsum[4] += sf * dx * dz, vsum[5] += sf * dy * dz;
-          if (per_atom_virial) {
+          if (want_virial) {
             const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz,
                                  -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
-            for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
-            if (local_pair)
-              for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
+            for (int k = 0; k < 6; k++) vghost[k] += share * v[k];
+            if (per_atom_virial) {
+              for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
+              if (local_pair)
+                for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
+            }
           }
+        } else if (!local_pair && want_virial) {
+          // Correction of the f.r sum for a bond whose force acts on i only: -1/2 (x_i + x_j) (x) f_b.
+          const double fb[3] = {fr * dx, fr * dy, fr * dz};
+          const double xs[3] = {xi + x[3 * j], yi + x[3 * j + 1], zi + x[3 * j + 2]};
+          vghost[0] -= 0.5 * xs[0] * fb[0], vghost[1] -= 0.5 * xs[1] * fb[1], vghost[2] -= 0.5 * xs[2] * fb[2];
+          vghost[3] -= 0.5 * xs[0] * fb[1], vghost[4] -= 0.5 * xs[0] * fb[2], vghost[5] -= 0.5 * xs[1] * fb[2];
         }
       }
     }
@@ -572,10 +588,20 @@ template <bool EV, bool PLASTIC> void PairPMB::eval()
     f[3 * i + 1] += fyi;
     f[3 * i + 2] += fzi;
   }
-  if (EV) {
-    if (eflag_global) eng_vdwl += energy_sum;
-    if (vflag_global)
-      for (int k = 0; k < 6; k++) virial[k] += vsum[k];
+  if (!ENERGY) return;
+  if (eflag_global) eng_vdwl += energy_sum;
+  if (vflag_global) {
+    for (int k = 0; k < 6; k++) virial[k] += vghost[k];
+    if (!PER_ATOM) {
+      // Bond forces on local atoms: f now minus f before this style.
+      for (int i = 0; i < nlocal; i++) {
+        const double *xi = &x[3 * i];
+        const double df[3] = {f[3 * i] - force_before[3 * i], f[3 * i + 1] - force_before[3 * i + 1],
+                              f[3 * i + 2] - force_before[3 * i + 2]};
+        virial[0] += xi[0] * df[0], virial[1] += xi[1] * df[1], virial[2] += xi[2] * df[2];
+        virial[3] += xi[0] * df[1], virial[4] += xi[0] * df[2], virial[5] += xi[1] * df[2];
+      }
+    }
   }
 }
 
@@ -586,14 +612,15 @@ void PairPMB::compute(int eflag, int vflag)
     error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", bonds_fix_id);
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
 
-  const bool ev = eflag_either || vflag_either;
-  if (ev) {
-    if (any_plastic) eval<true, true>();
-    else eval<true, false>();
-  } else {
-    if (any_plastic) eval<false, true>();
-    else eval<false, false>();
-  }
+  const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
+      : (eflag_either || vflag_either)          ? int(Tally::global)
+                                                : int(Tally::none);
+  using Kernel = void (PairPMB::*)();
+  static constexpr Kernel kernels[3][2] = {
+      {&PairPMB::eval<int(Tally::none), false>, &PairPMB::eval<int(Tally::none), true>},
+      {&PairPMB::eval<int(Tally::global), false>, &PairPMB::eval<int(Tally::global), true>},
+      {&PairPMB::eval<int(Tally::per_atom), false>, &PairPMB::eval<int(Tally::per_atom), true>}};
+  (this->*kernels[tally][any_plastic ? 1 : 0])();
 }
 
 void PairPMB::write_restart_settings(FILE *fp)

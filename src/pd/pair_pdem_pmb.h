@@ -73,6 +73,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   bool list_stale = true;
   bool families_built = false;    // this pair style has used families (they must not vanish)
   LAMMPS_NS::bigint nbroken = 0;
+  std::vector<double> force_before;    // f of local atoms before this style, for the virial
 
   void allocate();
   void derive_pair(int i, int j);
@@ -82,7 +83,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   bool refresh_ghost_partners();
   double lattice_spacing_max() const;
   void break_bond(int i, ListedBond &bond);
-  template <bool EV, bool PLASTIC> void eval();
+  template <int TALLY, bool PLASTIC> void eval();
 };
 
 }    // namespace PDEM

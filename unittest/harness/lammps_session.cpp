@@ -82,6 +82,12 @@ double LammpsSession::global_compute(const std::string &id)
   return value ? *value : NAN;
 }
 
+double LammpsSession::global_compute(const std::string &id, int index)
+{
+  auto *values = static_cast<double *>(lammps_extract_compute(lmp, id.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR));
+  return values ? values[index] : NAN;
+}
+
 double LammpsSession::equal_variable(const std::string &name)
 {
   auto *value = static_cast<double *>(lammps_extract_variable(lmp, name.c_str(), nullptr));

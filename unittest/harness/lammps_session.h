@@ -25,6 +25,7 @@ class LammpsSession {
 
   double thermo(const std::string &keyword);          // e.g. "pe", "ke", "step"
   double global_compute(const std::string &id);       // a compute's global scalar
+  double global_compute(const std::string &id, int index);    // element of its global vector
   double equal_variable(const std::string &name);     // an equal-style variable
   int natoms();
   // Per-atom data in ID order (IDs 1..N): "x", "v", "f", "c_ID", "f_ID", "d_name" ...; count columns.

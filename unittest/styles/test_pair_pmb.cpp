@@ -490,3 +490,54 @@ TEST(PairPMB, BadInputGivesClearErrors)
     EXPECT_NE(err.find("needs an atom map"), std::string::npos) << err;
   }
 }
+
+// The virial (pressure tensor) of a deformed periodic block, from the global tally (f.r over
+// local atoms plus ghost-bond corrections) and from the per-atom tally (compute stress/atom),
+// against a brute-force sum over bonds in the test: W_ab = -sum_bonds c s V^2 d_a d_b / |d|.
+TEST(PairPMB, VirialMatchesBruteForceSum)
+{
+  const double dx = 0.001, delta = 2.0001 * dx;
+  const int n = 6;    // periodic: the box (6 dx) exceeds twice the horizon
+  const double L = n * dx, V = dx * dx * dx, c = micromodulus(delta);
+  auto scene = [&](LammpsSession &lmp, const std::string &computes) {
+    lmp.run(block(dx, n, n, n, fmt::format("pdem/pmb {} partial_volume no", delta),
+                  fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho), "p p p"));
+    lmp.run("region all block 0 6 0 6 0 6\nrun 0\ndisplace_atoms all random 2e-5 2e-5 2e-5 99 units box\n" + computes +
+            "\nthermo_style custom step pe c_p\nrun 0");
+  };
+  LammpsSession lmp;
+  scene(lmp, "compute p all pressure NULL virial");
+  // Brute force from the positions, with the reference lattice giving the families.
+  const auto x = lmp.gather("x", 3);
+  const int N = lmp.natoms();
+  double W[6] = {0, 0, 0, 0, 0, 0};
+  auto wrap = [&](double d) { return d - L * std::round(d / L); };
+  for (int i = 0; i < N; i++)
+    for (int j = i + 1; j < N; j++) {
+      double d[3], d0 = 0.0;
+      for (int k = 0; k < 3; k++) {
+        d[k] = wrap(x[3 * j + k] - x[3 * i + k]);
+        const double ref = dx * std::round(d[k] / dx);    // displacements (2e-5) << dx
+        d0 += ref * ref;
+      }
+      d0 = std::sqrt(d0);
+      if (d0 > delta) continue;
+      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double fr = c * ((r - d0) / d0) * V * V / r;
+      const int a[6] = {0, 1, 2, 0, 0, 1}, b[6] = {0, 1, 2, 1, 2, 2};
+      for (int k = 0; k < 6; k++) W[k] -= fr * d[a[k]] * d[b[k]];
+    }
+  const double volume = L * L * L;
+  // Round-off: the f.r form sums x_i f_i with |x| ~ L against bond terms ~ dx: ~1e-12 relative.
+  const double scale = std::fabs(W[0]) / volume;
+  for (int k = 0; k < 6; k++)
+    EXPECT_NEAR(lmp.global_compute("p", k), W[k] / volume, 1e-9 * scale) << "global tally, component " << k;
+  LammpsSession per_atom;
+  scene(per_atom, "compute p all pressure NULL virial\ncompute s all stress/atom NULL virial\n"
+                  "compute ssum all reduce sum c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
+  for (int k = 0; k < 6; k++) {
+    EXPECT_NEAR(per_atom.global_compute("p", k), W[k] / volume, 1e-9 * scale) << "per-atom tally, component " << k;
+    // compute stress/atom is minus the per-atom virial (pressure * volume units).
+    EXPECT_NEAR(-per_atom.global_compute("ssum", k), W[k], 1e-9 * scale * volume) << "stress/atom sum " << k;
+  }
+}
