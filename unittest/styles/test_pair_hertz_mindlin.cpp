@@ -678,3 +678,26 @@ run 0
   EXPECT_LE(e1, e0 * (1.0 + 1e-3));
   EXPECT_GT(e1, 0.95 * e0);
 }
+
+// Rolling resistance at its cap: a sphere rolling without slip on a flat feels the resisting
+// torque M = mu_r R* F_n (Ai et al. 2011). With F_n = m g and R* ~ R (flat bed), rigid-body
+// mechanics gives a constant deceleration a = M R / (I + m R^2) = (5/7) mu_r g (I = 2/5 m R^2).
+TEST(PairHertzMindlin, RollingResistanceDeceleratesARollingSphere)
+{
+  const double R = 0.01, v0 = 0.5, mu = 0.5, mu_r = 0.02;
+  LammpsSession lmp;
+  lmp.run(sphere_on_bed(R, v0, fmt::format("pair_coeff * * E {} nu {} restitution 0.5 friction {} rolling {}",
+                                           E_steel, nu_steel, mu, mu_r)));
+  // Start in pure rolling: omega_y = v / R.
+  lmp.run(fmt::format("set atom 2 omega 0 {} 0\ntimestep 1e-5\nrun 2000", v0 / R));
+  const double v1 = lmp.gather("v", 3)[3];
+  lmp.run("run 2000");
+  const double v2 = lmp.gather("v", 3)[3], w2 = lmp.gather("omega", 3)[4];
+  const double expected = 5.0 / 7.0 * mu_r * 9.81;
+  const double measured = (v1 - v2) / (2000 * 1e-5);
+  if (lmp.rank() == 0)
+    std::printf("rolling resistance: deceleration %.5f m/s^2 (theory %.5f)\n", measured, expected);
+  // 2%: R* = R Rb/(R + Rb) is 1e-4 below R, and the normal force oscillates slightly about m g.
+  EXPECT_NEAR(measured, expected, 0.02 * expected);
+  EXPECT_NEAR(w2 * R, v2, 1e-3 * v0) << "still rolling without slip";
+}
