@@ -48,3 +48,14 @@ pdem_style_test(test_pair_hertz_mindlin styles/test_pair_hertz_mindlin.cpp NP 2)
 add_test(NAME launcher_missing_plugin
   COMMAND ${CMAKE_COMMAND} -E env PDEM_BUILD_DIR=${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR}/unittest/decks/launcher_missing_plugin.sh ${PROJECT_SOURCE_DIR})
+
+# Example decks, run as a user runs them (the launcher, 2 MPI ranks). The headline deck checks its
+# own result (summarize.py exits non-zero unless the wave speed matches the prediction).
+add_test(NAME example_wave_bar_np2
+  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.wave_bar -log $out/log.lammps -screen none && '${PDEM_PYTHON}' summarize.py $out"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/wave-bar)
+add_test(NAME example_sphere_plate_np2
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/pdem-lmp -np 2 -in in.sphere_plate -var steps 20 -log none -screen none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sphere-on-plate)
+set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
+  ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
