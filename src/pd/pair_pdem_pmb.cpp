@@ -513,7 +513,7 @@ template <int TALLY, bool PLASTIC> void PairPMB::eval()
   const int *type = atom->type;
   double **plastic_set = bonds->plastic_set;
   ListedBond *list = bond_list.data();
-  const bool want_energy = eflag_either, want_virial = vflag_either;
+  const bool want_virial = vflag_either;
   const bool per_atom_energy = eflag_atom, per_atom_virial = vflag_atom;
 
   // Tallies live in locals: members would be reloaded after every store through f.
