@@ -52,9 +52,11 @@ endfunction()
 # The `*plugin.so` name lets LAMMPS_PLUGIN_PATH auto-load it at LAMMPS start-up.
 pdem_add_plugin(pdemplugin pdemplugin ${LAMMPS_NUM_VERSION})
 
+string(REPLACE ";" " " PDEM_MPIEXEC_FLAGS_STRING "${PDEM_MPIEXEC_FLAGS}")
 # Launcher settings for tools/pdem-lmp: which lmp, which mpirun, where the plugin is.
 file(WRITE "${PROJECT_BINARY_DIR}/pdem-host.env"
   "PDEM_LMP='${LAMMPS_LMP}'\nPDEM_MPIEXEC='${PDEM_MPIEXEC}'\nPDEM_PLUGIN_DIR='${PROJECT_BINARY_DIR}'\n"
+  "PDEM_MPIEXEC_FLAGS='${PDEM_MPIEXEC_FLAGS_STRING}'\n"
   "PDEM_HOST_VERSION='${LAMMPS_VERSION_STRING}'\n")
 
 if(PDEM_BUILD_TESTS)

@@ -13,6 +13,7 @@
 #   LAMMPS_VERSION_STRING  e.g. "22 Jul 2025 - Update 4"
 #   LAMMPS_SIZE_DEFINE  LAMMPS_SMALLBIG / LAMMPS_BIGBIG / LAMMPS_SMALLSMALL
 #   PDEM_MPI_INCLUDE_DIR, PDEM_MPI_LIBRARY, PDEM_MPIEXEC  the MPI the host was built with
+#   PDEM_MPIEXEC_FLAGS  flags that MPI launcher needs here (Open MPI: --oversubscribe, as root --allow-run-as-root)
 #
 # The wheel's own LAMMPSConfig.cmake resolves its prefix one level too high, so it is not used.
 
@@ -31,8 +32,10 @@ function(pdem_fail what)
 endfunction()
 
 # Parse `lmp -h`: version line, integer-size macro, installed packages, MPI vendor.
-function(pdem_query_lmp lmp)
-  execute_process(COMMAND "${lmp}" -h OUTPUT_VARIABLE help ERROR_VARIABLE err RESULT_VARIABLE rc)
+function(pdem_query_lmp lmp libdir)
+  # The library folder goes on the search path in case the host's lmp carries no RPATH.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "LD_LIBRARY_PATH=${libdir}:$ENV{LD_LIBRARY_PATH}" "${lmp}" -h
+    OUTPUT_VARIABLE help ERROR_VARIABLE err RESULT_VARIABLE rc)
   if(NOT help MATCHES "Large-scale Atomic/Molecular Massively Parallel Simulator - ([0-9]+) ([A-Za-z]+) ([0-9]+)([^\n]*)")
     message(FATAL_ERROR "PDEM: `${lmp} -h` did not print a LAMMPS version (rc=${rc}): ${err}")
   endif()
@@ -106,7 +109,8 @@ foreach(v LAMMPS_INCLUDE_DIR LAMMPS_LIBRARY LAMMPS_LMP)
   endif()
 endforeach()
 
-pdem_query_lmp("${LAMMPS_LMP}")
+get_filename_component(lammps_libdir "${LAMMPS_LIBRARY}" DIRECTORY)
+pdem_query_lmp("${LAMMPS_LMP}" "${lammps_libdir}")
 if(NOT LAMMPS_SIZE_DEFINE)
   set(LAMMPS_SIZE_DEFINE LAMMPS_SMALLBIG)
   message(WARNING "PDEM: `lmp -h` named no integer-size macro; assuming the LAMMPS default SMALLBIG")
@@ -114,16 +118,32 @@ endif()
 
 # A user host: take the MPI it reports, found by CMake's FindMPI (Open MPI on most clusters).
 if(NOT PDEM_MPI_INCLUDE_DIR)
-  find_package(MPI REQUIRED COMPONENTS C)
-  list(GET MPI_C_INCLUDE_DIRS 0 PDEM_MPI_INCLUDE_DIR)
-  list(GET MPI_C_LIBRARIES 0 PDEM_MPI_LIBRARY)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  list(GET MPI_CXX_INCLUDE_DIRS 0 PDEM_MPI_INCLUDE_DIR)
+  # The C library (libmpi), not the C++ bindings that OMPI_SKIP_MPICXX leaves out.
+  foreach(lib ${MPI_CXX_LIBRARIES})
+    get_filename_component(name "${lib}" NAME)
+    if(name MATCHES "^libmpi\\.so" OR (NOT PDEM_MPI_LIBRARY AND NOT name MATCHES "cxx"))
+      set(PDEM_MPI_LIBRARY "${lib}")
+    endif()
+  endforeach()
   set(PDEM_MPIEXEC "${MPIEXEC_EXECUTABLE}")
   if(NOT PDEM_MPI_INCLUDE_DIR)
     pdem_fail("mpi.h of the MPI that ${LAMMPS_LMP} was built with (${LAMMPS_MPI_VENDOR})")
   endif()
 endif()
 
+# Open MPI refuses to start more ranks than cores, and to run as root, unless told.
+set(PDEM_MPIEXEC_FLAGS "")
+if(LAMMPS_MPI_VENDOR STREQUAL "OpenMPI")
+  set(PDEM_MPIEXEC_FLAGS --oversubscribe)
+  execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(uid STREQUAL "0")
+    list(APPEND PDEM_MPIEXEC_FLAGS --allow-run-as-root)
+  endif()
+endif()
+
 message(STATUS "PDEM host LAMMPS: ${LAMMPS_VERSION_STRING} (${LAMMPS_NUM_VERSION}), ${PDEM_HOST_KIND}")
 message(STATUS "PDEM host headers: ${LAMMPS_INCLUDE_DIR}")
 message(STATUS "PDEM host library: ${LAMMPS_LIBRARY}, lmp: ${LAMMPS_LMP}, ${LAMMPS_SIZE_DEFINE}")
-message(STATUS "PDEM host MPI: ${LAMMPS_MPI_VENDOR}, mpi.h in ${PDEM_MPI_INCLUDE_DIR}, ${PDEM_MPIEXEC}")
+message(STATUS "PDEM host MPI: ${LAMMPS_MPI_VENDOR}, mpi.h in ${PDEM_MPI_INCLUDE_DIR}, ${PDEM_MPIEXEC} ${PDEM_MPIEXEC_FLAGS}")

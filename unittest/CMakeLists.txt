@@ -34,7 +34,7 @@ function(pdem_style_test name)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
   if(T_NP)
-    add_test(NAME ${name}_np${T_NP} COMMAND "${PDEM_MPIEXEC}" -np ${T_NP} $<TARGET_FILE:${name}>)
+    add_test(NAME ${name}_np${T_NP} COMMAND "${PDEM_MPIEXEC}" ${PDEM_MPIEXEC_FLAGS} -np ${T_NP} $<TARGET_FILE:${name}>)
     set_tests_properties(${name}_np${T_NP} PROPERTIES TIMEOUT 600 PROCESSORS ${T_NP})
   endif()
 endfunction()
@@ -49,10 +49,17 @@ add_test(NAME launcher_missing_plugin
   COMMAND ${CMAKE_COMMAND} -E env PDEM_BUILD_DIR=${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR}/unittest/decks/launcher_missing_plugin.sh ${PROJECT_SOURCE_DIR})
 
+# summarize.py needs only the standard library: any python3 serves when the project venv is absent.
+if(EXISTS "${PDEM_PYTHON}")
+  set(PDEM_TOOLS_PYTHON "${PDEM_PYTHON}")
+else()
+  find_program(PDEM_TOOLS_PYTHON NAMES python3 REQUIRED)
+endif()
+
 # Example decks, run as a user runs them (the launcher, 2 MPI ranks). The headline deck checks its
 # own result (summarize.py exits non-zero unless the wave speed matches the prediction).
 add_test(NAME example_wave_bar_np2
-  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.wave_bar -log $out/log.lammps -screen none && '${PDEM_PYTHON}' summarize.py $out"
+  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.wave_bar -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' summarize.py $out"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/wave-bar)
 add_test(NAME example_sphere_plate_np2
   COMMAND ${PROJECT_SOURCE_DIR}/tools/pdem-lmp -np 2 -in in.sphere_plate -var steps 20 -log none -screen none

@@ -1,11 +1,14 @@
 // A LAMMPS instance for tests: open through the library interface, load the PDEM plugin, run
 // commands, read per-atom data back in atom-ID order. Collective: every MPI rank makes the calls.
+// Keep one session alive at a time: LAMMPS's plugin list is process-wide, and LAMMPS 4Feb2025
+// ignores a second `plugin load` while another instance holds the plugin.
 #ifndef PDEM_TEST_LAMMPS_SESSION_H
 #define PDEM_TEST_LAMMPS_SESSION_H
 
 #include <mpi.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace PDEM::test {
@@ -47,6 +50,27 @@ struct ExpectedError {
   std::string commands, expected;
 };
 void expect_errors(const std::string &scene, const std::vector<ExpectedError> &cases);
+
+// 1-rank against all-rank runs of one scenario, in one MPI job: `scenario(session, preamble)` runs
+// first on rank 0 alone (MPI_COMM_SELF) with preamble "newton on", then on every rank with
+// "newton on" and "newton off", each followed by "processors * 1 1" (split along x); rank 0 calls
+// `compare(serial, parallel, preamble)`. Other ranks take part in the parallel runs only.
+template <class Scenario, class Compare>
+void compare_one_and_all_ranks(Scenario scenario, Compare compare)
+{
+  int me = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  decltype(scenario(std::declval<LammpsSession &>(), std::string())) serial{};
+  if (me == 0) {
+    LammpsSession one(PDEM_PLUGIN_FILE, MPI_COMM_SELF);
+    serial = scenario(one, "newton on");
+  }
+  for (const std::string newton : {"newton on", "newton off"}) {
+    LammpsSession all;
+    const auto parallel = scenario(all, newton + "\nprocessors * 1 1");
+    if (me == 0) compare(serial, parallel, newton);
+  }
+}
 
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);

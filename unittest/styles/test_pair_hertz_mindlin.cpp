@@ -473,29 +473,20 @@ const std::string all_effects = fmt::format("pair_coeff * * E {} nu {} restituti
 // is far below any physical difference and far above what 3000 steps of round-off can reach.
 TEST(PairHertzMindlin, OneAndTwoRanksAgree)
 {
-  int np = 1, me = 0;
+  int np = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &np);
-  MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_hertz_mindlin_np2)";
-  std::vector<double> serial;
-  if (me == 0) {
-    LammpsSession one(PDEM_PLUGIN_FILE, MPI_COMM_SELF);
-    one.run(sphere_cloud(all_effects));
-    const auto x0 = one.gather("x", 3);
-    one.run("run 3000");
-    serial = keyed_state(one, x0);
-  }
-  for (const char *newton : {"newton on", "newton off"}) {
-    LammpsSession two;
-    two.run(sphere_cloud(all_effects, std::string(newton) + "\nprocessors 2 1 1"));
-    const auto x0 = two.gather("x", 3);
-    two.run("run 3000");
-    const auto parallel = keyed_state(two, x0);
-    if (me == 0) {
-      std::printf("1 vs 2 ranks (%s): largest difference %.3e\n", newton, largest_difference(serial, parallel));
-      EXPECT_LE(largest_difference(serial, parallel), 1e-9) << newton;
-    }
-  }
+  PDEM::test::compare_one_and_all_ranks(
+      [](LammpsSession &lmp, const std::string &preamble) {
+        lmp.run(sphere_cloud(all_effects, preamble));
+        const auto x0 = lmp.gather("x", 3);
+        lmp.run("run 3000");
+        return keyed_state(lmp, x0);
+      },
+      [](const std::vector<double> &serial, const std::vector<double> &parallel, const std::string &newton) {
+        std::printf("1 vs 2 ranks (%s): largest difference %.3e\n", newton.c_str(), largest_difference(serial, parallel));
+        EXPECT_LE(largest_difference(serial, parallel), 1e-9) << newton;
+      });
 }
 
 // write_restart in the middle of contacts and read_restart continue as the unbroken run: the
@@ -511,13 +502,15 @@ TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
     lmp.run("run 4000\nwrite_restart " + file + "\nrun 1500");
     straight = keyed_state(lmp, x0);
   }
-  LammpsSession lmp;
-  lmp.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0");
-  // Contacts are under way at the split, or the test would prove nothing.
-  EXPECT_GT(lmp.thermo("pe"), 0.0) << "no contact at the restart point";
-  lmp.run("run 1500");
-  // Same ranks, but atoms come back in another local order: round-off only.
-  EXPECT_LE(largest_difference(straight, keyed_state(lmp, x0)), 1e-9);
+  {
+    LammpsSession lmp;
+    lmp.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0");
+    // Contacts are under way at the split, or the test would prove nothing.
+    EXPECT_GT(lmp.thermo("pe"), 0.0) << "no contact at the restart point";
+    lmp.run("run 1500");
+    // Same ranks, but atoms come back in another local order: round-off only.
+    EXPECT_LE(largest_difference(straight, keyed_state(lmp, x0)), 1e-9);
+  }
   // Without the history the run differs visibly: prove the comparison can fail.
   LammpsSession fresh;
   fresh.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0\nunfix PDEM_CONTACTS\nrun 1500");

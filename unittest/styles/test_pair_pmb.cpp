@@ -409,21 +409,16 @@ void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::s
 // ~1e-16 of the 4 mm box per step, amplified by the dynamics; 1e-13 m is ~1e-10 of the spacing.
 TEST(PairPMB, OneAndTwoRanksAgree)
 {
-  int np = 1, me = 0;
+  int np = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &np);
-  MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_pmb_np2)";
-  Snapshot serial;
-  if (me == 0) {
-    LammpsSession one(PDEM_PLUGIN_FILE, MPI_COMM_SELF);
-    serial = run_and_snapshot(one, punched_block("newton on"), "run 300");
-  }
-  for (const char *newton : {"newton on", "newton off"}) {
-    LammpsSession two;
-    const Snapshot parallel = run_and_snapshot(two, punched_block(std::string(newton) + "\nprocessors 2 1 1"),
-                                               "run 300");
-    if (me == 0) expect_same(serial, parallel, 1e-13, newton);
-  }
+  PDEM::test::compare_one_and_all_ranks(
+      [](LammpsSession &lmp, const std::string &preamble) {
+        return run_and_snapshot(lmp, punched_block(preamble), "run 300");
+      },
+      [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
+        expect_same(serial, parallel, 1e-13, newton);
+      });
 }
 
 // A run split by write_restart / read_restart continues as the unbroken run: bond states,
@@ -436,12 +431,15 @@ TEST(PairPMB, RestartContinuesTheRun)
     LammpsSession lmp;
     straight = run_and_snapshot(lmp, punched_block("newton on"), "run 150\nwrite_restart " + file + "\nrun 150");
   }
+  // Reference positions of the same atoms (IDs are kept by the restart), from a fresh scene.
+  std::vector<double> x0;
+  {
+    LammpsSession ref;
+    ref.run(punched_block("newton on"));
+    x0 = ref.gather("x", 3);
+  }
   LammpsSession lmp;
   lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve");
-  // Reference positions of the same atoms (IDs are kept by the restart) from the first session.
-  LammpsSession ref;
-  ref.run(punched_block("newton on"));
-  const auto x0 = ref.gather("x", 3);
   lmp.run("run 150");
   // Atoms come back in another local order, so sums run in another order: round-off only.
   expect_same(straight, snapshot(lmp, x0), 1e-13, "restart");
@@ -505,11 +503,15 @@ TEST(PairPMB, VirialMatchesBruteForceSum)
     lmp.run("region all block 0 6 0 6 0 6\nrun 0\ndisplace_atoms all random 2e-5 2e-5 2e-5 99 units box\n" + computes +
             "\nthermo_style custom step pe c_p\nrun 0");
   };
-  LammpsSession lmp;
-  scene(lmp, "compute p all pressure NULL virial");
+  std::vector<double> x, p_global(6);
+  {
+    LammpsSession lmp;
+    scene(lmp, "compute p all pressure NULL virial");
+    x = lmp.gather("x", 3);
+    for (int k = 0; k < 6; k++) p_global[k] = lmp.global_compute("p", k);
+  }
   // Brute force from the positions, with the reference lattice giving the families.
-  const auto x = lmp.gather("x", 3);
-  const int N = lmp.natoms();
+  const int N = static_cast<int>(x.size() / 3);
   double W[6] = {0, 0, 0, 0, 0, 0};
   auto wrap = [&](double d) { return d - L * std::round(d / L); };
   for (int i = 0; i < N; i++)
@@ -531,7 +533,7 @@ TEST(PairPMB, VirialMatchesBruteForceSum)
   // Round-off: the f.r form sums x_i f_i with |x| ~ L against bond terms ~ dx: ~1e-12 relative.
   const double scale = std::fabs(W[0]) / volume;
   for (int k = 0; k < 6; k++)
-    EXPECT_NEAR(lmp.global_compute("p", k), W[k] / volume, 1e-9 * scale) << "global tally, component " << k;
+    EXPECT_NEAR(p_global[k], W[k] / volume, 1e-9 * scale) << "global tally, component " << k;
   LammpsSession per_atom;
   scene(per_atom, "compute p all pressure NULL virial\ncompute s all stress/atom NULL virial\n"
                   "compute ssum all reduce sum c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
