@@ -31,6 +31,7 @@ set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_damage_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/fix_pdem_contacts.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/pair_pdem_hertz_mindlin.cpp
+  ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_adapt.cpp
 )
 
 # pdem_add_plugin(<target> <output name> <host version number to record>)

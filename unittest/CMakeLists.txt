@@ -43,6 +43,7 @@ pdem_style_test(test_plugin styles/test_plugin.cpp)
 pdem_style_test(test_plugin_refusal styles/test_plugin_refusal.cpp)
 pdem_style_test(test_pair_pmb styles/test_pair_pmb.cpp NP 2)
 pdem_style_test(test_pair_hertz_mindlin styles/test_pair_hertz_mindlin.cpp NP 2)
+pdem_style_test(test_fix_adapt styles/test_fix_adapt.cpp NP 2)
 
 # The launcher and the headline deck, as a user runs them.
 add_test(NAME launcher_missing_plugin

@@ -386,6 +386,44 @@ void PairHertzMindlin::compute(int eflag, int vflag)
   (this->*kernels[which])(ev && eflag_either, ev && vflag_either);
 }
 
+double PairHertzMindlin::contact_time_step(double steps)
+{
+  constexpr double pi = 3.14159265358979323846;
+  double local = HUGE_VAL;
+  double **x = atom->x, **v = atom->v;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  if (list) {
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+        const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (dist <= 0.0) continue;
+        const double gap = dist - (radius[i] + radius[j]);
+        const double m_star = laws::effective_mass(rmass[i], rmass[j]);
+        const double R_star = laws::effective_radius(radius[i], radius[j]);
+        const double E_star = e_star[type[i]][type[j]];
+        if (gap < 0.0) {
+          const double K_n = 2.0 * E_star * std::sqrt(R_star * -gap);
+          local = std::min(local, pi * std::sqrt(m_star / K_n) / steps);
+        } else {
+          const double closing = -((v[i][0] - v[j][0]) * d[0] + (v[i][1] - v[j][1]) * d[1] +
+                                   (v[i][2] - v[j][2]) * d[2]) / dist;
+          if (closing <= 0.0) continue;
+          const double D_max = laws::hertz_max_overlap(m_star, E_star, R_star, closing);
+          local = std::min(local, (gap + D_max / steps) / closing);
+        }
+      }
+    }
+  }
+  double dt = HUGE_VAL;
+  MPI_Allreduce(&local, &dt, 1, MPI_DOUBLE, MPI_MIN, world);
+  return dt;
+}
+
 void PairHertzMindlin::write_restart_settings(FILE *fp)
 {
   int flag = limit_damping ? 1 : 0;

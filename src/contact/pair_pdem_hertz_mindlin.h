@@ -29,6 +29,11 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   void reset_dt() override {}    // dt is read from update->dt every step, never cached
   double memory_usage() override;
 
+  // Largest step that resolves every contact (collective): touching pairs by `steps` steps per
+  // half period pi sqrt(m*/K_n); approaching pairs so that the first step in contact overlaps at
+  // most D_max/steps (D_max: Hertz peak overlap at the closing speed). HUGE_VAL without contacts.
+  double contact_time_step(double steps);
+
   static constexpr const char *contacts_fix_id = "PDEM_CONTACTS";
 
  private:

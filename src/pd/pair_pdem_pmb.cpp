@@ -451,6 +451,7 @@ void PairPMB::compile_bond_list()
     }
   }
   first_bond[nlocal] = static_cast<int>(bond_list.size());
+  list_generation++;
   listed_tags.assign(tag, tag + nlocal);
   listed_images.assign(atom->image, atom->image + nlocal);
   list_stale = false;
@@ -492,6 +493,7 @@ void PairPMB::break_bond(int i, ListedBond &bond)
   if (bond.slot_j != ghost_slot || atom->tag[i] < atom->tag[j]) nbroken++;
   bond.stiffness_length = 0.0;
   bond.crit_stretch = unbounded;
+  breaks_here++;
 }
 
 // TALLY: what the step asks for besides forces.
@@ -621,6 +623,32 @@ void PairPMB::compute(int eflag, int vflag)
       {&PairPMB::eval<int(Tally::global), false>, &PairPMB::eval<int(Tally::global), true>},
       {&PairPMB::eval<int(Tally::per_atom), false>, &PairPMB::eval<int(Tally::per_atom), true>}};
   (this->*kernels[tally][any_plastic ? 1 : 0])();
+}
+
+double PairPMB::stable_time_step()
+{
+  if (list_generation != cached_generation || breaks_here != cached_breaks) {
+    const int nlocal = atom->nlocal;
+    std::vector<double> stiffness_sum(nlocal, 0.0);    // sum_j k_ij / xi_ij, k = c beta V_i V_j
+    for (int i = 0; i < nlocal; i++)
+      for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+        const ListedBond &bond = bond_list[b];
+        const double k_over_xi = bond.stiffness_length * bond.inv_ref_length * bond.inv_ref_length;
+        stiffness_sum[i] += k_over_xi;
+        if (bond.slot_j != ghost_slot) stiffness_sum[bond.j] += k_over_xi;
+      }
+    cached_local_dt = HUGE_VAL;
+    // laws::stable_time_step(rho, sum c V_j / xi) = sqrt(2 rho / ...); with m = rho V it is
+    // sqrt(2 m / sum k / xi), so pass the mass and the bond sum directly.
+    for (int i = 0; i < nlocal; i++)
+      if (stiffness_sum[i] > 0.0)
+        cached_local_dt = std::min(cached_local_dt, laws::stable_time_step(atom->rmass[i], stiffness_sum[i]));
+    cached_generation = list_generation;
+    cached_breaks = breaks_here;
+  }
+  double dt = HUGE_VAL;
+  MPI_Allreduce(&cached_local_dt, &dt, 1, MPI_DOUBLE, MPI_MIN, world);
+  return dt;
 }
 
 void PairPMB::write_restart_settings(FILE *fp)

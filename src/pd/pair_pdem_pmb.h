@@ -32,6 +32,9 @@ class PairPMB : public LAMMPS_NS::Pair {
   void *extract(const char *, int &) override;
 
   FixBonds *bond_storage() const { return bonds; }
+  // Silling-Askari stable step, min over all points of sqrt(2 m_i / sum_j c_ij beta V_i V_j / xi_ij)
+  // over the intact bonds (collective). Recomputed only when bonds broke or were re-listed.
+  double stable_time_step();
   // Bonds broken on this rank since the run began (each counted once, by its owner).
   LAMMPS_NS::bigint bonds_broken() const { return nbroken; }
   // Bonds this rank evaluates per step (a bond between two local points counts once).
@@ -71,6 +74,9 @@ class PairPMB : public LAMMPS_NS::Pair {
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
   std::vector<LAMMPS_NS::imageint> listed_images;
   bool list_stale = true;
+  LAMMPS_NS::bigint list_generation = 0, breaks_here = 0;    // for stable_time_step()'s cache
+  LAMMPS_NS::bigint cached_generation = -1, cached_breaks = -1;
+  double cached_local_dt = 0.0;
   bool families_built = false;    // this pair style has used families (they must not vanish)
   LAMMPS_NS::bigint nbroken = 0;
   std::vector<double> force_before;    // f of local atoms before this style, for the virial

@@ -7,6 +7,7 @@
 
 #include "contact/fix_pdem_contacts.h"
 #include "contact/pair_pdem_hertz_mindlin.h"
+#include "fix/fix_pdem_adapt.h"
 #include "pd/compute_pdem_damage_atom.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
@@ -24,6 +25,11 @@ void *create_pair_hertz_mindlin(void *lmp) { return new PDEM::PairHertzMindlin(s
 void *create_fix_contacts(void *lmp, int narg, char **arg)
 {
   return new PDEM::FixContacts(static_cast<LAMMPS *>(lmp), narg, arg);
+}
+
+void *create_fix_adapt(void *lmp, int narg, char **arg)
+{
+  return new PDEM::FixAdaptiveTimeStep(static_cast<LAMMPS *>(lmp), narg, arg);
 }
 
 void *create_fix_bonds(void *lmp, int narg, char **arg)
@@ -52,6 +58,8 @@ const StyleEntry pdem_styles[] = {
      create_pair_hertz_mindlin, nullptr},
     {"fix", "PDEM/CONTACTS", "PDEM contact history (internal, created by pair pdem/hertz/mindlin)", nullptr,
      create_fix_contacts},
+    {"fix", "pdem/adapt", "PDEM adaptive time step (PD stability, contact resolution, displacement)", nullptr,
+     create_fix_adapt},
     {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create_compute_damage},
 };
 

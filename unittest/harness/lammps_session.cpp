@@ -88,6 +88,15 @@ double LammpsSession::global_compute(const std::string &id, int index)
   return values ? values[index] : NAN;
 }
 
+double LammpsSession::fix_vector(const std::string &id, int index)
+{
+  auto *value = static_cast<double *>(lammps_extract_fix(lmp, id.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, index, 0));
+  if (!value) return NAN;
+  const double v = *value;
+  lammps_free(value);
+  return v;
+}
+
 double LammpsSession::equal_variable(const std::string &name)
 {
   auto *value = static_cast<double *>(lammps_extract_variable(lmp, name.c_str(), nullptr));

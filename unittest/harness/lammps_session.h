@@ -30,6 +30,7 @@ class LammpsSession {
   double global_compute(const std::string &id);       // a compute's global scalar
   double global_compute(const std::string &id, int index);    // element of its global vector
   double equal_variable(const std::string &name);     // an equal-style variable
+  double fix_vector(const std::string &id, int index);    // element of a fix's global vector
   int natoms();
   // Per-atom data in ID order (IDs 1..N): "x", "v", "f", "c_ID", "f_ID", "d_name" ...; count columns.
   std::vector<double> gather(const std::string &name, int count);

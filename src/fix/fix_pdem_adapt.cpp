@@ -1,0 +1,147 @@
+#include "fix/fix_pdem_adapt.h"
+
+#include "common/parse.h"
+#include "contact/pair_pdem_hertz_mindlin.h"
+#include "pd/pair_pdem_pmb.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "modify.h"
+#include "output.h"
+#include "pair.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace PDEM {
+
+FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+{
+  const ArgReader args{error, lmp, "fix pdem/adapt"};
+  if (narg < 4)
+    error->all(FLERR, "Illegal fix pdem/adapt command: expected 'fix ID group pdem/adapt N [pd s] [contact K] "
+                      "[displace f] [dtmin t] [dtmax t]'");
+  if (!utils::is_integer(arg[3]) || std::stoi(arg[3]) < 1)
+    error->all(FLERR, "fix pdem/adapt: N (every how many steps) must be a positive integer, got '{}'", arg[3]);
+  nevery = std::stoi(arg[3]);
+  for (int iarg = 4; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    auto value_or_off = [&](Range range, const char *meaning) {
+      if (iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0) return 0.0;
+      return args.number(narg, arg, iarg, range, meaning);
+    };
+    if (key == "pd") {
+      pd_safety = value_or_off(Range::UnitInterval, "safety factor on the PD stability limit, or off");
+    } else if (key == "contact") {
+      contact_steps = value_or_off(Range::Positive, "steps per contact, or off");
+      if (contact_steps > 0.0 && contact_steps < 1.0)
+        error->all(FLERR, "fix pdem/adapt: keyword contact expects at least 1 step per contact, got {}", arg[iarg + 1]);
+    } else if (key == "displace") {
+      max_move = value_or_off(Range::Positive, "largest move per step as a fraction of the radius, or off");
+    } else if (key == "dtmin") {
+      dtmin = args.number(narg, arg, iarg, Range::Positive, "smallest time step");
+    } else if (key == "dtmax") {
+      dtmax = args.number(narg, arg, iarg, Range::Positive, "largest time step");
+    } else {
+      error->all(FLERR, "fix pdem/adapt: unknown keyword '{}' (known: pd contact displace dtmin dtmax)", key);
+    }
+  }
+  if (dtmin > 0.0 && dtmax > 0.0 && dtmin > dtmax)
+    error->all(FLERR, "fix pdem/adapt: dtmin {} is larger than dtmax {}", dtmin, dtmax);
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+  time_depend = 1;
+}
+
+int FixAdaptiveTimeStep::setmask() { return END_OF_STEP; }
+
+void FixAdaptiveTimeStep::init()
+{
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix pdem/adapt does not support run_style respa");
+  pmb = dynamic_cast<PairPMB *>(force->pair_match("^pdem/pmb", 0));
+  contact = dynamic_cast<PairHertzMindlin *>(force->pair_match("^pdem/hertz/mindlin", 0));
+  if (dtmax == 0.0) dtmax = update->dt;    // the deck's timestep is the ceiling unless given
+  if (pd_safety == 0.0 && contact_steps == 0.0 && max_move == 0.0)
+    error->all(FLERR, "fix pdem/adapt: every criterion (pd, contact, displace) is off");
+}
+
+void FixAdaptiveTimeStep::setup(int) { adapt(); }
+
+void FixAdaptiveTimeStep::end_of_step() { adapt(); }
+
+double FixAdaptiveTimeStep::displacement_limit() const
+{
+  double local = HUGE_VAL;
+  double **v = atom->v;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double length = 0.0;
+    if (atom->radius_flag && atom->radius[i] > 0.0) length = atom->radius[i];
+    else if (atom->vfrac_flag && atom->vfrac[i] > 0.0) length = std::cbrt(atom->vfrac[i]);
+    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    if (length > 0.0 && speed > 0.0) local = std::min(local, max_move * length / speed);
+  }
+  double dt = HUGE_VAL;
+  MPI_Allreduce(&local, &dt, 1, MPI_DOUBLE, MPI_MIN, world);
+  return dt;
+}
+
+void FixAdaptiveTimeStep::adapt()
+{
+  // Every criterion is collective; a criterion that is off or has nothing to limit costs nothing.
+  double wanted = HUGE_VAL;
+  limit = NONE;
+  auto consider = [&](double dt, Limit which) {
+    if (dt < wanted) wanted = dt, limit = which;
+  };
+  if (pd_safety > 0.0 && pmb) consider(pd_safety * pmb->stable_time_step(), PD);
+  if (contact_steps > 0.0 && contact) consider(contact->contact_time_step(contact_steps), CONTACT);
+  if (max_move > 0.0) consider(displacement_limit(), DISPLACEMENT);
+  last_wanted = wanted;
+
+  double dt = wanted;
+  if (dt > dtmax) dt = dtmax, limit = DTMAX;
+  if (dtmin > 0.0 && dt < dtmin) {
+    // The scene asks for a smaller step than allowed: say so, do not hide it.
+    if (comm->me == 0 && (dtmin_hits < 10 || dtmin_hits % 1000 == 0))
+      error->warning(FLERR, "fix pdem/adapt: step {}: time step held at dtmin = {} although the {} limit asks "
+                            "for {}{}", update->ntimestep, dtmin,
+                     limit == PD ? "PD stability" : limit == CONTACT ? "contact" : "displacement", wanted,
+                     dtmin_hits == 9 ? " (further warnings only every 1000th time)" : "");
+    dtmin_hits++;
+    dt = dtmin, limit = DTMIN;
+  }
+  if (dt == update->dt) return;
+
+  // The sequence of fix dt/reset: keep elapsed time exact, then tell everything that caches dt.
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+  for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
+  output->reset_dt();
+}
+
+double FixAdaptiveTimeStep::compute_scalar() { return update->dt; }
+
+double FixAdaptiveTimeStep::compute_vector(int n)
+{
+  if (n == 0) return update->dt;
+  if (n == 1) return limit;
+  return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+}
+
+}    // namespace PDEM

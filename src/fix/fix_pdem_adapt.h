@@ -1,0 +1,45 @@
+// fix ID group pdem/adapt N keyword value ...: every N steps, set the time step to the smallest of
+// the PD stability limit, the contact resolution and a displacement limit, clamped to
+// [dtmin, dtmax]. Doc: doc/fix_pdem_adapt.md.
+#ifndef PDEM_FIX_ADAPT_H
+#define PDEM_FIX_ADAPT_H
+
+#include "fix.h"
+
+namespace PDEM {
+
+class PairPMB;
+class PairHertzMindlin;
+
+class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
+ public:
+  FixAdaptiveTimeStep(LAMMPS_NS::LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+
+  // Which limit set the last step (thermo f_ID[2]).
+  enum Limit { NONE = 0, PD = 1, CONTACT = 2, DISPLACEMENT = 3, DTMAX = 4, DTMIN = 5 };
+
+ private:
+  double pd_safety = 0.8;          // fraction of the Silling-Askari limit; 0 = criterion off
+  double contact_steps = 50.0;     // steps per contact half period; 0 = off
+  double max_move = 0.1;           // fraction of a radius (or PD spacing) per step; 0 = off
+  double dtmin = 0.0, dtmax = 0.0; // 0 = no bound (dtmax defaults to the deck's timestep)
+  int limit = NONE;
+  double last_wanted = 0.0;        // the step the criteria asked for, before clamping
+  LAMMPS_NS::bigint dtmin_hits = 0;
+
+  PairPMB *pmb = nullptr;
+  PairHertzMindlin *contact = nullptr;
+
+  void adapt();
+  double displacement_limit() const;
+};
+
+}    // namespace PDEM
+
+#endif

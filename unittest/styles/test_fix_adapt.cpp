@@ -1,0 +1,195 @@
+// fix pdem/adapt: each limit against a formula computed here, clamping, elapsed time, bad input.
+#include "lammps_session.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <string>
+#include <vector>
+
+using PDEM::test::LammpsSession;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double E = 22.35e9, rho = 2200.0;
+
+std::string pd_block(double dx, int n, double delta, const std::string &fix)
+{
+  return fmt::format(R"(
+units si
+atom_style peri
+atom_modify map array
+boundary s s s
+lattice sc {0}
+region box block 0 {1} 0 {1} 0 {1}
+create_box 1 box
+create_atoms 1 box
+set group all volume {2}
+set group all mass {3}
+pair_style pdem/pmb {4} partial_volume no
+pair_coeff 1 1 E {5} rho {6} s0 1e-3
+fix nve all nve
+timestep 1e-3
+{7}
+)",
+                     dx, n, dx * dx * dx, rho * dx * dx * dx, delta, E, rho,
+                     fix.empty() ? fix : fix + "\nthermo_style custom step dt f_a[1] f_a[2] f_a[3]");
+}
+
+}    // namespace
+
+// PD limit (Silling & Askari 2005): dt = safety * min_i sqrt(2 rho / sum_j c V_j / xi_ij); the
+// smallest is an interior point, whose family sum is done here over the lattice. The limit grows
+// once bonds break.
+TEST(FixAdapt, PdLimitIsSillingAskari)
+{
+  const double dx = 0.001, delta = 3.0001 * dx, safety = 0.5;
+  const double c = 12.0 * E / (pi * std::pow(delta, 4)), V = dx * dx * dx;
+  double inverse_lengths = 0.0;
+  for (int a = -3; a <= 3; a++)
+    for (int b = -3; b <= 3; b++)
+      for (int e = -3; e <= 3; e++) {
+        const double r = dx * std::sqrt(double(a * a + b * b + e * e));
+        if (r > 0.0 && r <= delta) inverse_lengths += 1.0 / r;
+      }
+  const double expected = safety * std::sqrt(2.0 * rho / (c * V * inverse_lengths));
+  LammpsSession lmp;
+  lmp.run(pd_block(dx, 8, delta, fmt::format("fix a all pdem/adapt 1 pd {} contact off displace off", safety)));
+  lmp.run("run 0");
+  // A few operations on sums of ~100 terms: round-off ~1e-14.
+  EXPECT_NEAR(lmp.thermo("dt"), expected, 1e-12 * expected);
+  EXPECT_EQ(lmp.fix_vector("a", 1), 1.0) << "limited by the PD criterion";
+  // Cut the block in two: every point loses bonds, the limit grows.
+  lmp.run("region top block INF INF INF INF 4.5 INF\ngroup top region top\n"
+          "displace_atoms top move 0 0 0.0001 units box\nrun 1");
+  // (each point of this small block already missed bonds at the surface: the gain is modest)
+  EXPECT_GT(lmp.thermo("dt"), (1.0 + 1e-3) * expected);
+}
+
+namespace {
+
+std::string two_spheres(double R, double gap, double v, const std::string &fix)
+{
+  return fmt::format(R"(
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
+create_box 1 box
+create_atoms 1 single {0} 0 0 units box
+create_atoms 1 single {1} 0 0 units box
+set group all diameter {2}
+set group all density 7833
+velocity all set 0 0 0 units box
+set atom 1 vx {3}
+set atom 2 vx {4}
+pair_style pdem/hertz/mindlin
+pair_coeff * * E 206e9 nu 0.28
+fix nve all nve/sphere
+timestep 1e-5
+{5}
+thermo_style custom step time dt f_a[1] f_a[2] f_a[3]
+)",
+                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, fix);
+}
+
+}    // namespace
+
+// The contact criterion keeps an impact resolved: the Hertz peak force, overlap and duration come
+// out within 1% with the step chosen by the fix alone (the deck's 1e-5 s would skip the contact).
+TEST(FixAdapt, ContactLimitResolvesAHertzImpact)
+{
+  const double R = 0.01, v = 1.0, gap = 1e-4;
+  const double m = 7833 * 4.0 / 3.0 * pi * R * R * R, m_star = 0.5 * m, R_star = 0.5 * R;
+  const double E_star = 206e9 / (2.0 * (1.0 - 0.28 * 0.28));
+  const double D_max = std::pow(15.0 * m_star * v * v / (16.0 * E_star * std::sqrt(R_star)), 0.4);
+  const double F_max = 4.0 / 3.0 * E_star * std::sqrt(R_star) * std::pow(D_max, 1.5), t_c = 2.9433 * D_max / v;
+  LammpsSession lmp;
+  lmp.run(two_spheres(R, gap, v, "fix a all pdem/adapt 1 contact 100 displace off"));
+  lmp.run("run 0");
+  double max_D = 0.0, max_F = 0.0, t_start = -1.0, t_end = -1.0, D_prev = -gap, t_prev = 0.0;
+  bool saw_contact_limit = false;
+  for (int step = 0; step < 20000 && t_end < 0.0; step++) {
+    lmp.run("run 1 pre no post no");
+    const auto x = lmp.gather("x", 3), f = lmp.gather("f", 3);
+    const double D = 2 * R - (x[3] - x[0]), t = lmp.thermo("time");
+    saw_contact_limit |= lmp.fix_vector("a", 1) == 2.0;
+    if (D > 0.0 && t_start < 0.0) t_start = t - (t - t_prev) * D / (D - D_prev);
+    if (D <= 0.0 && t_start >= 0.0) t_end = t - (t - t_prev) * D / (D - D_prev);
+    max_D = std::max(max_D, D);
+    max_F = std::max(max_F, f[3]);
+    D_prev = D, t_prev = t;
+  }
+  if (lmp.rank() == 0)
+    std::printf("adaptive Hertz impact: overlap %.5e (%.5e), force %.5e (%.5e), time %.5e (%.5e)\n", max_D, D_max,
+                max_F, F_max, t_end - t_start, t_c);
+  EXPECT_TRUE(saw_contact_limit);
+  EXPECT_NEAR(max_D, D_max, 0.01 * D_max);
+  EXPECT_NEAR(max_F, F_max, 0.01 * F_max);
+  EXPECT_NEAR(t_end - t_start, t_c, 0.01 * t_c);
+}
+
+// Displacement limit: a free sphere moves at most `displace` of its radius per step; dtmin
+// clamps and reports it; the elapsed time stays the sum of the steps taken.
+TEST(FixAdapt, DisplacementLimitClampsAndElapsedTime)
+{
+  const double R = 0.01, v = 2.0, f = 0.05;
+  {
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, 0.05, v, fmt::format("fix a all pdem/adapt 1 contact off displace {} dtmax 1", f)));
+    lmp.run("run 0");
+    // Each sphere moves at v/2.
+    EXPECT_NEAR(lmp.thermo("dt"), f * R / (0.5 * v), 1e-12 * f * R / v);
+    EXPECT_EQ(lmp.fix_vector("a", 1), 3.0);
+  }
+  {
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, 0.05, v, fmt::format("fix a all pdem/adapt 1 contact off displace {} dtmin 1e-3 dtmax 1", f)));
+    lmp.run("run 0");
+    EXPECT_EQ(lmp.thermo("dt"), 1e-3);
+    EXPECT_EQ(lmp.fix_vector("a", 1), 5.0) << "held at dtmin";
+  }
+  {
+    // Velocities change in a contact, so dt changes step by step; time must be the exact sum.
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, 1e-5, v, "fix a all pdem/adapt 1 contact 30 displace 0.01"));
+    lmp.run("run 0");
+    double sum = 0.0;
+    std::vector<double> steps;
+    for (int k = 0; k < 300; k++) {
+      const double dt = lmp.thermo("dt");
+      lmp.run("run 1 pre no post no");
+      sum += dt;
+      steps.push_back(dt);
+    }
+    EXPECT_NEAR(lmp.thermo("time"), sum, 1e-12 * sum);
+    EXPECT_NEAR(lmp.fix_vector("a", 2), sum, 1e-12 * sum);
+    EXPECT_GT(*std::max_element(steps.begin(), steps.end()), 1.5 * *std::min_element(steps.begin(), steps.end()))
+        << "the step must actually have changed";
+  }
+}
+
+TEST(FixAdapt, BadInputGivesClearErrors)
+{
+  const std::string scene = pd_block(0.001, 3, 0.003, "");
+  PDEM::test::expect_errors(scene, {
+      {"fix a all pdem/adapt", "expected 'fix ID group pdem/adapt N"},
+      {"fix a all pdem/adapt 0", "N (every how many steps) must be a positive integer"},
+      {"fix a all pdem/adapt x", "N (every how many steps) must be a positive integer, got 'x'"},
+      {"fix a all pdem/adapt 1 pd 1.5", "keyword pd expects a number in (0,1]"},
+      {"fix a all pdem/adapt 1 pd", "keyword pd needs a value"},
+      {"fix a all pdem/adapt 1 contact 0.5", "at least 1 step per contact"},
+      {"fix a all pdem/adapt 1 contact abc", "keyword contact expects a number"},
+      {"fix a all pdem/adapt 1 displace -1", "keyword displace expects a positive number"},
+      {"fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8", "dtmin 1e-06 is larger than dtmax 1e-08"},
+      {"fix a all pdem/adapt 1 speed 2", "unknown keyword 'speed'"},
+      {"fix a all pdem/adapt 1 pd off contact off displace off\nrun 0", "every criterion (pd, contact, displace) is off"},
+      {"run_style respa 2 2\nfix a all pdem/adapt 1\nrun 0", "does not support run_style respa"},
+  });
+}
