@@ -21,6 +21,13 @@ add_library(pdem_host INTERFACE)
 target_include_directories(pdem_host INTERFACE "${LAMMPS_INCLUDE_DIR}" "${PDEM_MPI_INCLUDE_DIR}")
 target_compile_definitions(pdem_host INTERFACE ${LAMMPS_SIZE_DEFINE} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
+# Serial HDF5 (Debian's libhdf5-dev) for fix pdem/damage: rank 0 writes what the ranks gather.
+find_path(PDEM_HDF5_INCLUDE_DIR hdf5.h PATH_SUFFIXES hdf5/serial)
+find_library(PDEM_HDF5_LIBRARY NAMES hdf5_serial hdf5 PATH_SUFFIXES hdf5/serial)
+if(NOT PDEM_HDF5_INCLUDE_DIR OR NOT PDEM_HDF5_LIBRARY)
+  message(FATAL_ERROR "PDEM: could not find HDF5 (hdf5.h, libhdf5): install libhdf5-dev")
+endif()
+
 # Pure physics laws: header-only, no LAMMPS.
 add_library(pdem_laws INTERFACE)
 target_include_directories(pdem_laws INTERFACE "${PROJECT_SOURCE_DIR}/src")
@@ -32,12 +39,14 @@ set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/contact/fix_pdem_contacts.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/pair_pdem_hertz_mindlin.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_adapt.cpp
+  ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_damage.cpp
 )
 
 # pdem_add_plugin(<target> <output name> <host version number to record>)
 function(pdem_add_plugin target output host_num_version)
   add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/plugin/pdem_plugin.cpp ${PDEM_STYLE_SOURCES})
-  target_link_libraries(${target} PRIVATE pdem_host pdem_laws)
+  target_link_libraries(${target} PRIVATE pdem_host pdem_laws "${PDEM_HDF5_LIBRARY}")
+  target_include_directories(${target} PRIVATE "${PDEM_HDF5_INCLUDE_DIR}")
   target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/src")
   target_compile_definitions(${target} PRIVATE
     PDEM_VERSION="${PROJECT_VERSION}"

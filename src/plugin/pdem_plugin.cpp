@@ -8,6 +8,7 @@
 #include "contact/fix_pdem_contacts.h"
 #include "contact/pair_pdem_hertz_mindlin.h"
 #include "fix/fix_pdem_adapt.h"
+#include "fix/fix_pdem_damage.h"
 #include "pd/compute_pdem_damage_atom.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
@@ -30,6 +31,11 @@ void *create_fix_contacts(void *lmp, int narg, char **arg)
 void *create_fix_adapt(void *lmp, int narg, char **arg)
 {
   return new PDEM::FixAdaptiveTimeStep(static_cast<LAMMPS *>(lmp), narg, arg);
+}
+
+void *create_fix_damage(void *lmp, int narg, char **arg)
+{
+  return new PDEM::FixDamageOutput(static_cast<LAMMPS *>(lmp), narg, arg);
 }
 
 void *create_fix_bonds(void *lmp, int narg, char **arg)
@@ -60,6 +66,7 @@ const StyleEntry pdem_styles[] = {
      create_fix_contacts},
     {"fix", "pdem/adapt", "PDEM adaptive time step (PD stability, contact resolution, displacement)", nullptr,
      create_fix_adapt},
+    {"fix", "pdem/damage", "PDEM damage and field output (HDF5 + XDMF)", nullptr, create_fix_damage},
     {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create_compute_damage},
 };
 

@@ -35,6 +35,12 @@ class LammpsSession {
   // Per-atom data in ID order (IDs 1..N): "x", "v", "f", "c_ID", "f_ID", "d_name" ...; count columns.
   std::vector<double> gather(const std::string &name, int count);
   int rank() const { return me; }
+  static int world_rank()
+  {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+  }
   int nprocs() const { return np; }
   void *handle() const { return lmp; }
 

@@ -1,0 +1,361 @@
+#include "fix/fix_pdem_damage.h"
+
+#include "pd/fix_pdem_bonds.h"
+#include "pd/pair_pdem_pmb.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "compute.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "input.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+#include "variable.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <numeric>
+#include <regex>
+#include <sys/stat.h>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace PDEM {
+
+namespace {
+
+bool file_exists(const std::string &path)
+{
+  struct stat info;
+  return stat(path.c_str(), &info) == 0;
+}
+
+std::string group_name(bigint step) { return fmt::format("step_{:012d}", step); }
+
+// Per-point record layout in the gather buffer.
+constexpr int base_values = 1 + 1 + 3 + 3 + 3 + 3 + 1;    // id, type, x0, x, u, v, damage
+
+// Writes an n x cols double dataset, chunked and compressed (HDF5 needs a non-empty chunk).
+void write_dataset(hid_t group, const char *name, const std::vector<double> &data, hsize_t n, hsize_t cols)
+{
+  const hsize_t dims[2] = {n, cols};
+  const int rank = cols > 1 ? 2 : 1;
+  hid_t space = H5Screate_simple(rank, dims, nullptr);
+  hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+  if (n > 0) {
+    const hsize_t chunk[2] = {std::min<hsize_t>(n, 65536), cols};
+    H5Pset_chunk(props, rank, chunk);
+    H5Pset_deflate(props, 4);
+  }
+  hid_t set = H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  if (n > 0) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  H5Dclose(set);
+  H5Pclose(props);
+  H5Sclose(space);
+}
+
+void write_ints(hid_t group, const char *name, const std::vector<long long> &data)
+{
+  const hsize_t n = data.size();
+  hid_t space = H5Screate_simple(1, &n, nullptr);
+  hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+  if (n > 0) {
+    const hsize_t chunk = std::min<hsize_t>(n, 65536);
+    H5Pset_chunk(props, 1, &chunk);
+    H5Pset_deflate(props, 4);
+  }
+  hid_t set = H5Dcreate2(group, name, H5T_NATIVE_LLONG, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  if (n > 0) H5Dwrite(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  H5Dclose(set);
+  H5Pclose(props);
+  H5Sclose(space);
+}
+
+template <class T> void write_attribute(hid_t group, const char *name, hid_t type, T value)
+{
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t attr = H5Acreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(attr, type, &value);
+  H5Aclose(attr);
+  H5Sclose(space);
+}
+
+}    // namespace
+
+/* fix ID group pdem/damage N file.h5 [threshold phi] [fields name ...] */
+FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+{
+  if (narg < 5)
+    error->all(FLERR, "Illegal fix pdem/damage command: expected 'fix ID group pdem/damage N file.h5 "
+                      "[threshold phi] [fields c_ID v_name f_ID[k] ...]'");
+  if (!utils::is_integer(arg[3]) || std::stoi(arg[3]) < 1)
+    error->all(FLERR, "fix pdem/damage: N (every how many steps) must be a positive integer, got '{}'", arg[3]);
+  nevery = std::stoi(arg[3]);
+  file = arg[4];
+  if (!utils::strmatch(file, "\\.h5$") && !utils::strmatch(file, "\\.hdf5$"))
+    error->all(FLERR, "fix pdem/damage: the file name must end in .h5 or .hdf5, got '{}'", file);
+  xdmf_file = file.substr(0, file.rfind('.')) + ".xmf";
+
+  for (int iarg = 5; iarg < narg; iarg++) {
+    const std::string key = arg[iarg];
+    if (key == "threshold") {
+      if (iarg + 1 >= narg || !utils::is_double(arg[iarg + 1]))
+        error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1)");
+      threshold = std::stod(arg[++iarg]);
+      if (!(threshold >= 0.0 && threshold < 1.0))
+        error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1), got {}", threshold);
+    } else if (key == "fields") {
+      if (iarg + 1 >= narg) error->all(FLERR, "fix pdem/damage: keyword fields needs at least one name");
+      for (iarg++; iarg < narg; iarg++) {
+        const std::string name = arg[iarg];
+        static const std::regex form("[cfv]_[A-Za-z0-9_]+(\\[[1-9][0-9]*\\])?");
+        if (!std::regex_match(name, form))
+          error->all(FLERR, "fix pdem/damage: field '{}' must be c_ID, f_ID or v_name, with an optional [column]",
+                     name);
+        Field f;
+        f.label = name;
+        f.kind = name[0];
+        const size_t bracket = name.find('[');
+        f.id = name.substr(2, bracket == std::string::npos ? std::string::npos : bracket - 2);
+        f.column = bracket == std::string::npos ? 0 : std::stoi(name.substr(bracket + 1));
+        fields.push_back(f);
+      }
+    } else {
+      error->all(FLERR, "fix pdem/damage: unknown keyword '{}' (known: threshold fields)", key);
+    }
+  }
+  if (!atom->vfrac_flag)
+    error->all(FLERR, "fix pdem/damage needs the reference positions of atom style peri: use 'atom_style peri' or "
+                      "'atom_style hybrid sphere peri'");
+}
+
+int FixDamageOutput::setmask() { return END_OF_STEP; }
+
+void FixDamageOutput::init()
+{
+  for (const Field &f : fields) {
+    if (f.kind == 'c') {
+      Compute *c = modify->get_compute_by_id(f.id);
+      if (!c) error->all(FLERR, "fix pdem/damage: field {}: no compute with ID {}", f.label, f.id);
+      if (!c->peratom_flag) error->all(FLERR, "fix pdem/damage: field {}: compute {} has no per-atom data", f.label, f.id);
+      if ((f.column == 0) != (c->size_peratom_cols == 0) || f.column > c->size_peratom_cols)
+        error->all(FLERR, "fix pdem/damage: field {}: compute {} has {} per-atom columns", f.label, f.id,
+                   c->size_peratom_cols);
+    } else if (f.kind == 'f') {
+      Fix *fx = modify->get_fix_by_id(f.id);
+      if (!fx) error->all(FLERR, "fix pdem/damage: field {}: no fix with ID {}", f.label, f.id);
+      if (!fx->peratom_flag) error->all(FLERR, "fix pdem/damage: field {}: fix {} has no per-atom data", f.label, f.id);
+      if ((f.column == 0) != (fx->size_peratom_cols == 0) || f.column > fx->size_peratom_cols)
+        error->all(FLERR, "fix pdem/damage: field {}: fix {} has {} per-atom columns", f.label, f.id,
+                   fx->size_peratom_cols);
+      if (nevery % fx->peratom_freq)
+        error->all(FLERR, "fix pdem/damage: field {}: fix {} is not computed every {} steps", f.label, f.id, nevery);
+    } else {
+      const int ivar = input->variable->find(f.id.c_str());
+      if (ivar < 0) error->all(FLERR, "fix pdem/damage: field {}: no variable {}", f.label, f.id);
+      if (!input->variable->atomstyle(ivar))
+        error->all(FLERR, "fix pdem/damage: field {}: variable {} is not atom-style", f.label, f.id);
+      if (f.column) error->all(FLERR, "fix pdem/damage: field {}: a variable takes no [column]", f.label);
+    }
+  }
+}
+
+void FixDamageOutput::setup(int)
+{
+  // A run that starts past step 0 (after read_restart) appends; a run from step 0 starts the file.
+  if (comm->me == 0 && snapshots.empty()) {
+    if (update->ntimestep > 0 && file_exists(file)) {
+      hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot open {} to append to it", file);
+      H5Literate(h5, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+                 [](hid_t root, const char *name, const H5L_info_t *, void *data) -> herr_t {
+                   auto *list = static_cast<std::vector<std::pair<bigint, int>> *>(data);
+                   if (std::strncmp(name, "step_", 5) != 0) return 0;
+                   hid_t set = H5Dopen2(root, (std::string(name) + "/id").c_str(), H5P_DEFAULT);
+                   hid_t space = H5Dget_space(set);
+                   hsize_t n = 0;
+                   H5Sget_simple_extent_dims(space, &n, nullptr);
+                   H5Sclose(space);
+                   H5Dclose(set);
+                   list->emplace_back(std::stoll(name + 5), static_cast<int>(n));
+                   return 0;
+                 },
+                 &snapshots);
+      H5Fclose(h5);
+      // Snapshots beyond the restart point belong to the abandoned continuation: rewritten.
+      snapshots.erase(std::remove_if(snapshots.begin(), snapshots.end(),
+                                     [&](const auto &s) { return s.first > update->ntimestep; }),
+                      snapshots.end());
+    } else {
+      hid_t h5 = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+      if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot create {}", file);
+      H5Fclose(h5);
+    }
+  }
+  if (update->ntimestep % nevery == 0 && last_written != update->ntimestep) write_snapshot();
+}
+
+void FixDamageOutput::end_of_step()
+{
+  if (last_written != update->ntimestep) write_snapshot();
+}
+
+std::vector<double> FixDamageOutput::field_values(const Field &f) const
+{
+  const int nlocal = atom->nlocal;
+  std::vector<double> out(nlocal, 0.0);
+  const double *vector = nullptr;
+  double **array = nullptr;
+  if (f.kind == 'c') {
+    Compute *c = modify->get_compute_by_id(f.id);
+    if (c->invoked_peratom != update->ntimestep) c->compute_peratom();
+    vector = c->vector_atom, array = c->array_atom;
+  } else if (f.kind == 'f') {
+    Fix *fx = modify->get_fix_by_id(f.id);
+    vector = fx->vector_atom, array = fx->array_atom;
+  } else {
+    input->variable->compute_atom(input->variable->find(f.id.c_str()), igroup, out.data(), 1, 0);
+    return out;
+  }
+  for (int i = 0; i < nlocal; i++) out[i] = f.column ? array[i][f.column - 1] : vector[i];
+  return out;
+}
+
+void FixDamageOutput::write_snapshot()
+{
+  last_written = update->ntimestep;
+  modify->clearstep_compute();
+  auto *bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  const int nlocal = atom->nlocal, nfields = static_cast<int>(fields.size());
+  const int per_point = base_values + nfields;
+  std::vector<std::vector<double>> extra;
+  for (const Field &f : fields) extra.push_back(field_values(f));
+
+  // This rank's points, packed.
+  std::vector<double> mine;
+  double **x = atom->x, **v = atom->v, **x0 = atom->x0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double damage = (bonds && bonds->built) ? bonds->damage(i) : 0.0;
+    if (threshold >= 0.0 && !(damage > threshold)) continue;
+    double unwrapped[3];
+    domain->unmap(x[i], atom->image[i], unwrapped);
+    mine.push_back(static_cast<double>(atom->tag[i]));
+    mine.push_back(atom->type[i]);
+    for (int k = 0; k < 3; k++) mine.push_back(x0[i][k]);
+    for (int k = 0; k < 3; k++) mine.push_back(x[i][k]);
+    for (int k = 0; k < 3; k++) mine.push_back(unwrapped[k] - x0[i][k]);
+    for (int k = 0; k < 3; k++) mine.push_back(v[i][k]);
+    mine.push_back(damage);
+    for (int f = 0; f < nfields; f++) mine.push_back(extra[f][i]);
+  }
+  modify->addstep_compute(update->ntimestep + nevery);
+
+  // Gather to rank 0, which writes with serial HDF5 (see the doc page for why).
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<double> all;
+  if (comm->me == 0) {
+    std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
+    all.resize(offsets.back() + counts.back());
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, world);
+  if (comm->me != 0) return;
+
+  const int n = static_cast<int>(all.size() / per_point);
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return all[a * per_point] < all[b * per_point]; });
+  std::vector<long long> ids(n), types(n);
+  std::vector<double> x0s(3 * n), xs(3 * n), us(3 * n), vs(3 * n), damage(n);
+  std::vector<std::vector<double>> extras(nfields, std::vector<double>(n));
+  for (int k = 0; k < n; k++) {
+    const double *p = &all[order[k] * per_point];
+    ids[k] = static_cast<long long>(p[0]);
+    types[k] = static_cast<long long>(p[1]);
+    for (int d = 0; d < 3; d++) x0s[3 * k + d] = p[2 + d], xs[3 * k + d] = p[5 + d], us[3 * k + d] = p[8 + d],
+                                vs[3 * k + d] = p[11 + d];
+    damage[k] = p[14];
+    for (int f = 0; f < nfields; f++) extras[f][k] = p[base_values + f];
+  }
+
+  hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot open {} for writing", file);
+  const std::string name = group_name(update->ntimestep);
+  if (H5Lexists(h5, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(h5, name.c_str(), H5P_DEFAULT);
+  hid_t group = H5Gcreate2(h5, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  write_attribute<long long>(group, "step", H5T_NATIVE_LLONG, update->ntimestep);
+  const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  write_attribute<double>(group, "time", H5T_NATIVE_DOUBLE, time);
+  write_ints(group, "id", ids);
+  write_ints(group, "type", types);
+  write_dataset(group, "x0", x0s, n, 3);
+  write_dataset(group, "x", xs, n, 3);
+  write_dataset(group, "u", us, n, 3);
+  write_dataset(group, "v", vs, n, 3);
+  write_dataset(group, "damage", damage, n, 1);
+  for (int f = 0; f < nfields; f++) write_dataset(group, fields[f].label.c_str(), extras[f], n, 1);
+  H5Gclose(group);
+  // Flushed and closed at every snapshot: a killed run keeps everything written so far.
+  H5Fflush(h5, H5F_SCOPE_GLOBAL);
+  H5Fclose(h5);
+
+  snapshots.erase(std::remove_if(snapshots.begin(), snapshots.end(),
+                                 [&](const auto &s) { return s.first == update->ntimestep; }),
+                  snapshots.end());
+  snapshots.emplace_back(update->ntimestep, n);
+  std::sort(snapshots.begin(), snapshots.end());
+  write_xdmf();
+}
+
+// The XDMF sidecar lists every snapshot of the HDF5 file as one time series of point clouds.
+void FixDamageOutput::write_xdmf() const
+{
+  const std::string h5name = file.substr(file.find_last_of('/') + 1);
+  std::ofstream out(xdmf_file);
+  out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      << "  <Grid Name=\"pdem\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  for (const auto &[step, n] : snapshots) {
+    const std::string name = group_name(step);
+    double time = 0.0;
+    if (h5 >= 0 && H5Aexists_by_name(h5, name.c_str(), "time", H5P_DEFAULT) > 0) {
+      hid_t attr = H5Aopen_by_name(h5, name.c_str(), "time", H5P_DEFAULT, H5P_DEFAULT);
+      H5Aread(attr, H5T_NATIVE_DOUBLE, &time);
+      H5Aclose(attr);
+    }
+    auto item = [&](const std::string &dataset, int cols, const char *number) {
+      return fmt::format("<DataItem Dimensions=\"{}{}\" NumberType=\"{}\" Precision=\"8\" Format=\"HDF\">{}:/{}/{}"
+                         "</DataItem>",
+                         n, cols > 1 ? " " + std::to_string(cols) : "", number, h5name, name, dataset);
+    };
+    out << fmt::format("   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", name, time)
+        << fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n)
+        << "    <Geometry GeometryType=\"XYZ\">" << item("x", 3, "Float") << "</Geometry>\n";
+    auto attribute = [&](const std::string &label, const std::string &dataset, int cols, const char *number) {
+      out << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}</Attribute>\n", label,
+                         cols == 3 ? "Vector" : "Scalar", item(dataset, cols, number));
+    };
+    attribute("id", "id", 1, "Int");
+    attribute("type", "type", 1, "Int");
+    attribute("damage", "damage", 1, "Float");
+    attribute("displacement", "u", 3, "Float");
+    attribute("velocity", "v", 3, "Float");
+    for (const Field &f : fields) attribute(f.label, f.label, 1, "Float");
+    out << "   </Grid>\n";
+  }
+  if (h5 >= 0) H5Fclose(h5);
+  out << "  </Grid>\n </Domain>\n</Xdmf>\n";
+}
+
+}    // namespace PDEM

@@ -1,0 +1,221 @@
+// fix pdem/damage: the HDF5 snapshot read back equals a LAMMPS dump of the same step (1 and 2
+// ranks), restarts append, the threshold keeps only damaged points, the XDMF lists the snapshots.
+#include "lammps_session.h"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using PDEM::test::LammpsSession;
+using PDEM::test::scratch_path;
+
+namespace {
+
+// The breaking scene of the pdem/pmb tests, smaller.
+std::string punched_block(const std::string &fix)
+{
+  return fmt::format(R"(
+units si
+atom_style peri
+atom_modify map array
+boundary s s s
+lattice sc 0.0005
+region box block 0 12 0 6 0 6
+create_box 1 box
+create_atoms 1 box
+set group all volume 1.25e-10
+set group all mass 2.75e-7
+pair_style pdem/pmb 0.0015001
+pair_coeff 1 1 E 22.35e9 rho 2200 s0 5e-4
+compute dmg all pdem/damage/atom
+region punch block 4 8 2 4 4 INF
+group punch region punch
+velocity punch set 0 0 -20 units box
+fix nve all nve
+variable speed atom sqrt(vx*vx+vy*vy+vz*vz)
+timestep 1e-8
+{}
+)",
+                     fix);
+}
+
+std::vector<double> read_dataset(hid_t file, const std::string &path, hid_t type = H5T_NATIVE_DOUBLE)
+{
+  hid_t set = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (set < 0) return {};
+  hid_t space = H5Dget_space(set);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<double> out(n);
+  if (type == H5T_NATIVE_DOUBLE) {
+    H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  } else {
+    std::vector<long long> ints(n);
+    H5Dread(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, ints.data());
+    for (hssize_t k = 0; k < n; k++) out[k] = static_cast<double>(ints[k]);
+  }
+  H5Sclose(space);
+  H5Dclose(set);
+  return out;
+}
+
+std::vector<std::string> snapshot_names(const std::string &file)
+{
+  std::vector<std::string> names;
+  hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5Literate(h5, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+             [](hid_t, const char *name, const H5L_info_t *, void *data) -> herr_t {
+               static_cast<std::vector<std::string> *>(data)->push_back(name);
+               return 0;
+             },
+             &names);
+  H5Fclose(h5);
+  return names;
+}
+
+// Rows of the last snapshot of a dump custom file: id -> values after the id.
+std::map<long long, std::vector<double>> read_dump(const std::string &path)
+{
+  std::map<long long, std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  bool atoms = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM:", 0) == 0) {
+      atoms = line.rfind("ITEM: ATOMS", 0) == 0;
+      if (atoms) rows.clear();    // keep the last snapshot only
+      continue;
+    }
+    if (!atoms) continue;
+    std::istringstream words(line);
+    long long id;
+    words >> id;
+    double v;
+    while (words >> v) rows[id].push_back(v);
+  }
+  return rows;
+}
+
+int count_of(const std::string &text, const std::string &what)
+{
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) n++;
+  return n;
+}
+
+}    // namespace
+
+// The snapshot equals `dump custom` of the same step to the last bit (the dump is written with
+// %.17g, which round-trips doubles), on 1 rank and on 2.
+TEST(FixDamage, SnapshotEqualsTheDumpOfTheSameStep)
+{
+  const std::string h5 = scratch_path("punch.h5"), dump = scratch_path("punch.dump");
+  {
+    LammpsSession lmp;
+    lmp.run(punched_block(fmt::format("fix out all pdem/damage 50 {} fields v_speed", h5)));
+    lmp.run(fmt::format("dump d all custom 100 {} id type x y z vx vy vz c_dmg v_speed\n"
+                        "dump_modify d sort id format float %.17g\nrun 100",
+                        dump));
+  }
+  if (PDEM::test::LammpsSession::world_rank() != 0) return;
+  const auto rows = read_dump(dump);
+  hid_t file = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const std::string g = "/step_000000000100/";
+  const auto id = read_dataset(file, g + "id", H5T_NATIVE_LLONG), type = read_dataset(file, g + "type", H5T_NATIVE_LLONG);
+  const auto x = read_dataset(file, g + "x"), v = read_dataset(file, g + "v"), damage = read_dataset(file, g + "damage");
+  const auto speed = read_dataset(file, g + "v_speed"), u = read_dataset(file, g + "u"), x0 = read_dataset(file, g + "x0");
+  H5Fclose(file);
+  ASSERT_EQ(id.size(), rows.size());
+  double max_damage = 0.0;
+  for (size_t k = 0; k < id.size(); k++) {
+    const auto &row = rows.at(static_cast<long long>(id[k]));
+    EXPECT_EQ(type[k], row[0]);
+    for (int d = 0; d < 3; d++) {
+      EXPECT_EQ(x[3 * k + d], row[1 + d]);
+      EXPECT_EQ(v[3 * k + d], row[4 + d]);
+      EXPECT_NEAR(u[3 * k + d], x[3 * k + d] - x0[3 * k + d], 1e-18);    // no periodic wrap here
+    }
+    EXPECT_EQ(damage[k], row[7]);
+    EXPECT_EQ(speed[k], row[8]);
+    max_damage = std::max(max_damage, damage[k]);
+  }
+  EXPECT_GT(max_damage, 0.0) << "the scene must break bonds";
+  EXPECT_EQ(snapshot_names(h5).size(), 3u) << "steps 0, 50, 100";
+}
+
+// A run continued with read_restart appends to the file; the XDMF lists every snapshot.
+TEST(FixDamage, RestartAppendsAndXdmfListsEverySnapshot)
+{
+  const std::string h5 = scratch_path("append.h5"), restart = scratch_path("append.restart");
+  const std::string fix = fmt::format("fix out all pdem/damage 50 {}", h5);
+  {
+    LammpsSession lmp;
+    lmp.run(punched_block(fix) + "run 100\nwrite_restart " + restart);
+  }
+  {
+    LammpsSession lmp;
+    lmp.run("read_restart " + restart + "\ncompute dmg all pdem/damage/atom\nfix nve all nve\n" + fix + "\nrun 100");
+  }
+  if (PDEM::test::LammpsSession::world_rank() != 0) return;
+  const auto names = snapshot_names(h5);
+  const std::vector<std::string> expected = {"step_000000000000", "step_000000000050", "step_000000000100",
+                                             "step_000000000150", "step_000000000200"};
+  EXPECT_EQ(names, expected);
+  std::ifstream in(h5.substr(0, h5.size() - 3) + ".xmf");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string xdmf = text.str();
+  EXPECT_EQ(xdmf.rfind("<?xml", 0), 0u);
+  EXPECT_EQ(count_of(xdmf, "<Grid Name=\"step_"), 5);
+  EXPECT_EQ(count_of(xdmf, "<Grid"), count_of(xdmf, "</Grid>"));
+  EXPECT_EQ(count_of(xdmf, "Dimensions=\"637 3\""), 5 * 3) << "x, displacement, velocity of 637 points";
+  EXPECT_NE(xdmf.find("append.h5:/step_000000000200/damage"), std::string::npos);
+}
+
+// With a threshold only points damaged beyond it are written.
+TEST(FixDamage, ThresholdKeepsOnlyDamagedPoints)
+{
+  const std::string h5 = scratch_path("cracks.h5");
+  int damaged = 0;
+  {
+    LammpsSession lmp;
+    lmp.run(punched_block(fmt::format("fix out all pdem/damage 100 {} threshold 0.3", h5)));
+    lmp.run("variable cracked atom c_dmg>0.3\ncompute ncracked all reduce sum v_cracked\n"
+            "thermo_style custom step c_ncracked\nrun 100");
+    damaged = static_cast<int>(lmp.global_compute("ncracked"));
+  }
+  if (PDEM::test::LammpsSession::world_rank() != 0) return;
+  hid_t file = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const auto damage = read_dataset(file, "/step_000000000100/damage");
+  H5Fclose(file);
+  EXPECT_GT(damaged, 0);
+  EXPECT_EQ(static_cast<int>(damage.size()), damaged);
+  for (double d : damage) EXPECT_GT(d, 0.3);
+}
+
+TEST(FixDamage, BadInputGivesClearErrors)
+{
+  const std::string h5 = scratch_path("bad.h5");
+  PDEM::test::expect_errors(punched_block(""), {
+      {"fix out all pdem/damage 10", "expected 'fix ID group pdem/damage N file.h5"},
+      {"fix out all pdem/damage 0 " + h5, "N (every how many steps) must be a positive integer"},
+      {"fix out all pdem/damage 10 out.txt", "must end in .h5 or .hdf5"},
+      {"fix out all pdem/damage 10 " + h5 + " threshold 1.5", "keyword threshold expects a damage value in [0,1)"},
+      {"fix out all pdem/damage 10 " + h5 + " threshold", "keyword threshold expects a damage value"},
+      {"fix out all pdem/damage 10 " + h5 + " fields", "keyword fields needs at least one name"},
+      {"fix out all pdem/damage 10 " + h5 + " fields speed", "must be c_ID, f_ID or v_name"},
+      {"fix out all pdem/damage 10 " + h5 + " fields c_nope\nrun 0", "no compute with ID nope"},
+      {"fix out all pdem/damage 10 " + h5 + " fields c_dmg[2]\nrun 0", "compute dmg has 0 per-atom columns"},
+      {"fix out all pdem/damage 10 " + h5 + " fields v_nope\nrun 0", "no variable nope"},
+      {"fix out all pdem/damage 10 " + h5 + " colour red", "unknown keyword 'colour'"},
+  });
+}
