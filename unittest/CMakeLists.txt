@@ -65,8 +65,9 @@ endif()
 add_test(NAME example_wave_bar_np2
   COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.wave_bar -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' summarize.py $out"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/wave-bar)
+# The sphere-on-plate deck (a few steps) and the damage cross-section tool on the file it writes.
 add_test(NAME example_sphere_plate_np2
-  COMMAND ${PROJECT_SOURCE_DIR}/tools/pdem-lmp -np 2 -in in.sphere_plate -var steps 20 -log none -screen none
+  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.sphere_plate -var steps 200 -var outdir $out -log none -screen none && '${PDEM_TOOLS_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/pdem_damage_sections.py' $out/sphere_plate.h5 --steps all --out $out && test -s $out/sphere_plate_step_000000000200.png && grep -q 'step_000000000200/damage' $out/sphere_plate.xmf"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sphere-on-plate)
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})

@@ -94,9 +94,10 @@ pair_coeff * * E 206e9 nu 0.28
 fix nve all nve/sphere
 timestep 1e-5
 {5}
-thermo_style custom step time dt f_a[1] f_a[2] f_a[3]
 )",
-                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, fix);
+                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v,
+                     fix.empty() ? "thermo_style custom step time dt"
+                                 : fix + "\nthermo_style custom step time dt f_a[1] f_a[2] f_a[3]");
 }
 
 }    // namespace
@@ -192,4 +193,49 @@ TEST(FixAdapt, BadInputGivesClearErrors)
       {"fix a all pdem/adapt 1 pd off contact off displace off\nrun 0", "every criterion (pd, contact, displace) is off"},
       {"run_style respa 2 2\nfix a all pdem/adapt 1\nrun 0", "does not support run_style respa"},
   });
+}
+
+// A head-on impact run to a fixed end time three ways: a too-large fixed step (the contact spans
+// ~3 steps) gets the rebound visibly wrong; a small fixed step (t_c/2000) is the reference; the
+// adaptive fix with the large step as dtmax matches the reference with far fewer steps. Along the
+// way its step shrinks at contact, grows back after, and stays within [dtmin, dtmax].
+TEST(FixAdapt, AdaptiveStepMatchesASmallStepReferenceWithFewerSteps)
+{
+  const double R = 0.01, v = 1.0, gap = 2e-4, t_end = 6e-4;
+  auto run = [&](double dt, const std::string &fix, std::vector<double> *trace) {
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, gap, v, fix));
+    lmp.run(fmt::format("timestep {}\nrun 0", dt));
+    int steps = 0;
+    while (lmp.thermo("time") < t_end - 1e-15) {
+      if (trace) trace->push_back(lmp.thermo("dt"));
+      lmp.run("run 1 pre no post no");
+      steps++;
+    }
+    const auto vel = lmp.gather("v", 3);
+    return std::make_pair((vel[3] - vel[0]) / v, steps);    // rebound / impact speed
+  };
+  const double big = 2e-5, dtmin = 1e-9;
+  const auto [e_coarse, n_coarse] = run(big, "", nullptr);
+  const auto [e_ref, n_ref] = run(3e-8, "", nullptr);
+  std::vector<double> trace;
+  const auto [e_adapt, n_adapt] =
+      run(big, fmt::format("fix a all pdem/adapt 1 contact 50 displace off dtmin {}", dtmin), &trace);
+  if (LammpsSession::world_rank() == 0)
+    std::printf("rebound/impact: coarse %.5f (%d steps), reference %.6f (%d), adaptive %.6f (%d)\n", e_coarse,
+                n_coarse, e_ref, n_ref, e_adapt, n_adapt);
+  EXPECT_NEAR(e_ref, 1.0, 1e-4) << "elastic reference";
+  EXPECT_GT(std::fabs(e_coarse - e_ref), 0.02) << "the large fixed step must be visibly wrong";
+  // 50 steps per contact half period: Verlet's error on the rebound ~ (pi/50)^2 / 24 ~ 2e-4.
+  EXPECT_NEAR(e_adapt, e_ref, 1e-3);
+  EXPECT_LT(n_adapt, n_ref / 5) << "the adaptive run must take far fewer steps";
+  // The step: dtmax before the contact, smaller during it, dtmax again after; always in bounds.
+  ASSERT_FALSE(trace.empty());
+  EXPECT_EQ(trace.front(), big);
+  EXPECT_EQ(trace.back(), big);
+  EXPECT_LT(*std::min_element(trace.begin(), trace.end()), 0.05 * big);
+  for (double dt : trace) {
+    EXPECT_LE(dt, big);
+    EXPECT_GE(dt, dtmin);
+  }
 }
