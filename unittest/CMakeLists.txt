@@ -67,7 +67,7 @@ add_test(NAME example_wave_bar_np2
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/wave-bar)
 # The sphere-on-plate deck (a few steps) and the damage cross-section tool on the file it writes.
 add_test(NAME example_sphere_plate_np2
-  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.sphere_plate -var steps 200 -var outdir $out -log none -screen none && '${PDEM_TOOLS_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/pdem_damage_sections.py' $out/sphere_plate.h5 --steps all --out $out && test -s $out/sphere_plate_step_000000000200.png && grep -q 'step_000000000200/damage' $out/sphere_plate.xmf"
+  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.sphere_plate -var steps 200 -var outdir $out -log none -screen none && '${PDEM_TOOLS_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/pdem_damage_sections.py' $out/sphere_plate.h5 --steps all --out $out && test -s $out/sphere_plate_step_000000000200.png && grep -q 'step_000000000200/damage' $out/sphere_plate.xmf && '${PDEM_TOOLS_PYTHON}' -c \"import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])\" $out/sphere_plate.xmf"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sphere-on-plate)
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -150,11 +152,20 @@ TEST(FixAdapt, DisplacementLimitClampsAndElapsedTime)
     EXPECT_EQ(lmp.fix_vector("a", 1), 3.0);
   }
   {
+    const std::string log = PDEM::test::scratch_path("dtmin.log");
     LammpsSession lmp;
     lmp.run(two_spheres(R, 0.05, v, fmt::format("fix a all pdem/adapt 1 contact off displace {} dtmin 1e-3 dtmax 1", f)));
-    lmp.run("run 0");
+    lmp.run("log " + log + "\nrun 0\nlog none");
     EXPECT_EQ(lmp.thermo("dt"), 1e-3);
     EXPECT_EQ(lmp.fix_vector("a", 1), 5.0) << "held at dtmin";
+    // The warning names the step and the criterion.
+    if (LammpsSession::world_rank() == 0) {
+      std::ifstream in(log);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_NE(text.find("fix pdem/adapt: step 0: time step held at dtmin = 0.001 although the displacement limit"),
+                std::string::npos)
+          << text;
+    }
   }
   {
     // Velocities change in a contact, so dt changes step by step; time must be the exact sum.
