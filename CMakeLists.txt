@@ -40,6 +40,7 @@ set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/contact/pair_pdem_hertz_mindlin.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_adapt.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_damage.cpp
+  ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_guard.cpp
 )
 
 # pdem_add_plugin(<target> <output name> <host version number to record>)

@@ -255,6 +255,7 @@ void PairHertzMindlin::init_style()
     contacts->set_values_per_contact(history_size);
   }
   bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  overlap_warned = false;
 
   // Largest radius of each type, for the communication cutoff.
   std::vector<double> local(atom->ntypes + 1, 0.0);
@@ -301,6 +302,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
       const int j = jlist[jj] & NEIGHMASK;
       laws::ContactGeometry g;
       if (!laws::sphere_sphere_geometry(x[i], x[j], radius[i], radius[j], g)) continue;
+      if (g.D > extreme_overlap * std::min(radius[i], radius[j]) && !overlap_warned) warn_overlap(i, j, g.D);
       // PD points joined by an intact bond interact through the bond, not by contact.
       if (bonds && bonds->built && i < atom->nlocal && bonds->npartner[i] > 0) {
         const int p = bonds->find_partner(i, tag[j]);
@@ -365,6 +367,18 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
       }
     }
   }
+}
+
+// Hertz theory holds for overlaps small against the radii; half a radius means the step let two
+// bodies run into each other. Say so once per run and rank, naming the pair.
+void PairHertzMindlin::warn_overlap(int i, int j, double D)
+{
+  overlap_warned = true;
+  error->warning(FLERR, "pair pdem/hertz/mindlin: step {}: atoms {} and {} overlap by {:.4g} = {:.0f}% of the smaller "
+                        "radius; the time step is too large for this contact (use fix pdem/adapt or a smaller "
+                        "timestep). Further such warnings suppressed in this run",
+                 update->ntimestep, atom->tag[i], atom->tag[j], D,
+                 100.0 * D / std::min(atom->radius[i], atom->radius[j]));
 }
 
 void PairHertzMindlin::compute(int eflag, int vflag)

@@ -53,6 +53,9 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   int history_size = 0;    // doubles per contact: tangential (3) + rolling (3)
   FixContacts *contacts = nullptr;
   FixBonds *bonds = nullptr;    // pdem/pmb's families, to skip bonded PD-PD pairs
+  static constexpr double extreme_overlap = 0.5;    // of the smaller radius: warn
+  bool overlap_warned = false;
+  void warn_overlap(int i, int j, double D);
 
   void allocate();
   void derive_pair(int i, int j);

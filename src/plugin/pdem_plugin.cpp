@@ -9,6 +9,7 @@
 #include "contact/pair_pdem_hertz_mindlin.h"
 #include "fix/fix_pdem_adapt.h"
 #include "fix/fix_pdem_damage.h"
+#include "fix/fix_pdem_guard.h"
 #include "pd/compute_pdem_damage_atom.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
@@ -36,6 +37,11 @@ void *create_fix_adapt(void *lmp, int narg, char **arg)
 void *create_fix_damage(void *lmp, int narg, char **arg)
 {
   return new PDEM::FixDamageOutput(static_cast<LAMMPS *>(lmp), narg, arg);
+}
+
+void *create_fix_guard(void *lmp, int narg, char **arg)
+{
+  return new PDEM::FixGuard(static_cast<LAMMPS *>(lmp), narg, arg);
 }
 
 void *create_fix_bonds(void *lmp, int narg, char **arg)
@@ -67,6 +73,8 @@ const StyleEntry pdem_styles[] = {
     {"fix", "pdem/adapt", "PDEM adaptive time step (PD stability, contact resolution, displacement)", nullptr,
      create_fix_adapt},
     {"fix", "pdem/damage", "PDEM damage and field output (HDF5 + XDMF)", nullptr, create_fix_damage},
+    {"fix", "pdem/guard", "PDEM guard: stop on non-finite positions, velocities or forces", nullptr,
+     create_fix_guard},
     {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create_compute_damage},
 };
 
