@@ -70,10 +70,10 @@ add_test(NAME example_wave_bar_np2
 add_test(NAME example_sphere_plate_np2
   COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.sphere_plate -var steps 200 -var outdir $out -log none -screen none && '${PDEM_TOOLS_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/pdem_damage_sections.py' $out/sphere_plate.h5 --steps all --out $out && test -s $out/sphere_plate_step_000000000200.png && grep -q 'step_000000000200/damage' $out/sphere_plate.xmf && '${PDEM_TOOLS_PYTHON}' -c \"import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])\" $out/sphere_plate.xmf"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sphere-on-plate)
-# The headline deck (the paper's normal impact, reduced) and its comparison; the peak contact force
-# and the impactor's penetration must agree with the paper (compare.py prints the verdicts).
+# The headline deck (the paper's normal impact, reduced) and its comparison: all four Table 1
+# quantities must be within the tolerance stated in published.json (compare.py prints verdicts).
 add_test(NAME example_normal_impact_np2
-  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.normal_impact -var pv no -var steps 1000 -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' compare.py $out/log.lammps --png $out | tee $out/table && grep -q 'max contact force.*PASS' $out/table && grep -q 'impactor max displacement.*PASS' $out/table && test -s $out/normal_impact_histories.png"
+  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.normal_impact -var pv no -var steps 1000 -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' compare.py $out/log.lammps --png $out | tee $out/table && test $(grep -c 'PASS$' $out/table) -eq 4 && test -s $out/normal_impact_histories.png"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/normal-impact)
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})

@@ -51,6 +51,31 @@ inline double partial_volume_factor(double xi, double horizon, double dx)
   return (horizon + half - xi) / dx;
 }
 
+// Family volume of a point with a complete family on a simple cubic lattice of spacing dx:
+// sum of beta V over the lattice points within the horizon (with or without partial volumes).
+inline double lattice_family_volume(double horizon, double dx, bool partial_volumes)
+{
+  const double reach = horizon + (partial_volumes ? 0.5 * dx : 0.0);
+  const int n = static_cast<int>(reach / dx) + 1;
+  double sum = 0.0;
+  for (int a = -n; a <= n; a++)
+    for (int b = -n; b <= n; b++)
+      for (int c = -n; c <= n; c++) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const double xi = dx * std::sqrt(double(a * a + b * b + c * c));
+        sum += partial_volumes ? partial_volume_factor(xi, horizon, dx) : (xi <= horizon ? 1.0 : 0.0);
+      }
+  return sum * dx * dx * dx;
+}
+
+// Surface correction, volume method (Le & Bobaru 2018, Comput. Mech. 61:499): a point whose family
+// is cut by a free surface has less family volume than one in the bulk and so is too soft; its
+// bonds are stiffened by f = V_bulk / V_family, and a bond by the mean of its two ends' factors.
+inline double surface_correction_factor(double bulk_family_volume, double family_volume)
+{
+  return family_volume > 0.0 ? bulk_family_volume / family_volume : 1.0;
+}
+
 // Silling & Askari (2005) stability: dt_i = sqrt(2 rho_i / sum_j (V_j c / xi_ij)).
 // `stiffness_sum` is sum_j V_j c_ij / xi_ij over the intact family of i.
 inline double stable_time_step(double density, double stiffness_sum)

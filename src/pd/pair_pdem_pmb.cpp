@@ -84,23 +84,27 @@ void PairPMB::allocate()
   }
 }
 
-/* pair_style pdem/pmb horizon [partial_volume yes|no] */
+/* pair_style pdem/pmb horizon [partial_volume yes|no] [surface_correction yes|no] */
 void PairPMB::settings(int narg, char **arg)
 {
   const ArgReader args{error, lmp, "pair_style pdem/pmb"};
   if (narg < 1)
     error->all(FLERR, "Illegal pair_style pdem/pmb command: expected 'pair_style pdem/pmb <horizon> "
-                      "[partial_volume yes|no]'");
+                      "[partial_volume yes|no] [surface_correction yes|no]'");
   if (!utils::is_double(arg[0]) || !(std::stod(arg[0]) > 0.0))
     error->all(FLERR, "pair_style pdem/pmb: the horizon (first argument) must be a positive length, got '{}'",
                arg[0]);
   horizon = std::stod(arg[0]);
   partial_volume = true;
+  surface_correction = false;
   for (int iarg = 1; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg], "partial_volume") == 0)
       partial_volume = args.yes_no(narg, arg, iarg);
+    else if (strcmp(arg[iarg], "surface_correction") == 0)
+      surface_correction = args.yes_no(narg, arg, iarg);
     else
-      error->all(FLERR, "pair_style pdem/pmb: unknown keyword '{}' (known: partial_volume)", arg[iarg]);
+      error->all(FLERR, "pair_style pdem/pmb: unknown keyword '{}' (known: partial_volume surface_correction)",
+                 arg[iarg]);
   }
 }
 
@@ -322,6 +326,7 @@ void PairPMB::build_families()
   }
 
   std::vector<std::vector<std::pair<tagint, double>>> family(nlocal);
+  std::vector<double> family_volume_here(nlocal, 0.0);
   int widest = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!setflag[type[i]][type[i]]) continue;
@@ -345,6 +350,7 @@ void PairPMB::build_families()
               error->one(FLERR, "Pair pdem/pmb: atom {} is in its own horizon through a periodic image; "
                                 "the periodic box must be longer than twice the horizon", tag[i]);
             fam.emplace_back(tag[j], r);
+            family_volume_here[i] += beta * vfrac[j];
           }
     std::sort(fam.begin(), fam.end());
     for (size_t p = 1; p < fam.size(); p++)
@@ -371,20 +377,10 @@ void PairPMB::build_families()
       if (bonds->has_plastic_set) bonds->plastic_set[i][p] = 0.0;
     }
   }
-  // Family volumes need the partners' volumes: take them from the bond list once it exists.
+  for (int i = 0; i < nlocal; i++) bonds->family_volume[i] = family_volume_here[i];
   bonds->built = true;
+  if (surface_correction) exchange_surface_factors();
   compile_bond_list();
-  for (int i = 0; i < nlocal; i++) bonds->family_volume[i] = 0.0;
-  const double *v = vfrac;
-  for (int i = 0; i < nlocal; i++) {
-    const int ti = type[i];
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
-      const ListedBond &bond = bond_list[b];
-      const double beta_vv = bond.stiffness_length * bond.inv_ref_length / micromodulus[ti][type[bond.j]];
-      bonds->family_volume[i] += beta_vv / v[i];
-      if (bond.slot_j != ghost_slot) bonds->family_volume[bond.j] += beta_vv / v[bond.j];
-    }
-  }
 
   bigint nb_local = 0, nb = 0;
   for (int i = 0; i < nlocal; i++) nb_local += bonds->npartner[i];
@@ -413,6 +409,9 @@ void PairPMB::compile_bond_list()
     spacing.resize(nall);
     for (int i = 0; i < nall; i++) spacing[i] = std::cbrt(vfrac[i]);
   }
+
+  if (surface_correction && surface_factor.size() < static_cast<size_t>(nall))
+    error->one(FLERR, "Pair pdem/pmb: surface correction factors are missing for ghost atoms");
 
   bond_list.clear();
   first_bond.assign(nlocal + 1, 0);
@@ -446,6 +445,7 @@ void PairPMB::compile_bond_list()
           : 1.0;
       bond.inv_ref_length = 1.0 / r0;
       bond.stiffness_length = micromodulus[ti][type[j]] * beta * vfrac[i] * vfrac[j] * r0;
+      if (surface_correction) bond.stiffness_length *= 0.5 * (surface_factor[i] + surface_factor[j]);
       bond.crit_stretch = crit_stretch[ti][type[j]];
       bond_list.push_back(bond);
     }
@@ -482,7 +482,12 @@ bool PairPMB::refresh_ghost_partners()
 void PairPMB::break_bond(int i, ListedBond &bond)
 {
   const int j = bond.j;
-  const double beta_vv = bond.stiffness_length * bond.inv_ref_length / micromodulus[atom->type[i]][atom->type[j]];
+  const double *vfrac = atom->vfrac;
+  const double r0 = 1.0 / bond.inv_ref_length;
+  const double beta = partial_volume
+      ? laws::partial_volume_factor(r0, horizon, 0.5 * (std::cbrt(vfrac[i]) + std::cbrt(vfrac[j])))
+      : 1.0;
+  const double beta_vv = beta * vfrac[i] * vfrac[j];
   bonds->broken[i][bond.slot_i] = 1;
   bonds->broken_volume[i] += beta_vv / atom->vfrac[i];
   if (bond.slot_j != ghost_slot) {
@@ -607,11 +612,27 @@ template <int TALLY, bool PLASTIC> void PairPMB::eval()
   }
 }
 
+// Surface-correction factor of each local point from its initial family volume; ghosts receive
+// their owners' by forward communication. Collective: called on every rank at the same steps.
+void PairPMB::exchange_surface_factors()
+{
+  surface_factor.assign(atom->nmax, 1.0);
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!setflag[type[i]][type[i]]) continue;
+    const double bulk = laws::lattice_family_volume(horizon, std::cbrt(atom->vfrac[i]), partial_volume);
+    surface_factor[i] = laws::surface_correction_factor(bulk, bonds->family_volume[i]);
+  }
+  comm_forward = 1;
+  comm->forward_comm(this);
+}
+
 void PairPMB::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (!bonds || !bonds->built)
     error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", bonds_fix_id);
+  if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
@@ -654,20 +675,21 @@ double PairPMB::stable_time_step()
 void PairPMB::write_restart_settings(FILE *fp)
 {
   fwrite(&horizon, sizeof(double), 1, fp);
-  int pv = partial_volume ? 1 : 0;
-  fwrite(&pv, sizeof(int), 1, fp);
+  int flags[2] = {partial_volume ? 1 : 0, surface_correction ? 1 : 0};
+  fwrite(flags, sizeof(int), 2, fp);
 }
 
 void PairPMB::read_restart_settings(FILE *fp)
 {
-  int pv = 1;
+  int flags[2] = {1, 0};
   if (comm->me == 0) {
     utils::sfread(FLERR, &horizon, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &pv, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, flags, sizeof(int), 2, fp, nullptr, error);
   }
   MPI_Bcast(&horizon, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&pv, 1, MPI_INT, 0, world);
-  partial_volume = pv != 0;
+  MPI_Bcast(flags, 2, MPI_INT, 0, world);
+  partial_volume = flags[0] != 0;
+  surface_correction = flags[1] != 0;
 }
 
 void PairPMB::write_restart(FILE *fp)
@@ -712,6 +734,17 @@ double PairPMB::memory_usage()
   return Pair::memory_usage() + bond_list.capacity() * sizeof(ListedBond) +
       first_bond.capacity() * sizeof(int) + listed_tags.capacity() * sizeof(tagint) +
       listed_images.capacity() * sizeof(imageint);
+}
+
+int PairPMB::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  for (int k = 0; k < n; k++) buf[k] = surface_factor[list[k]];
+  return n;
+}
+
+void PairPMB::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) surface_factor[first + k] = buf[k];
 }
 
 void *PairPMB::extract(const char *name, int &dim)

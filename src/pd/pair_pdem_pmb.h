@@ -30,6 +30,8 @@ class PairPMB : public LAMMPS_NS::Pair {
   void read_restart_settings(FILE *) override;
   double memory_usage() override;
   void *extract(const char *, int &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
 
   FixBonds *bond_storage() const { return bonds; }
   // Silling-Askari stable step, min over all points of sqrt(2 m_i / sum_j c_ij beta V_i V_j / xi_ij)
@@ -56,6 +58,8 @@ class PairPMB : public LAMMPS_NS::Pair {
 
   double horizon = 0.0;
   bool partial_volume = true;
+  bool surface_correction = false;
+  std::vector<double> surface_factor;    // per local and ghost atom, when surface_correction
 
   // Deck input per type pair; NaN = not given (then mixed from the two types).
   double *density = nullptr;           // per type
@@ -86,6 +90,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   void check_masses();
   void build_families();
   void compile_bond_list();
+  void exchange_surface_factors();
   bool refresh_ghost_partners();
   double lattice_spacing_max() const;
   void break_bond(int i, ListedBond &bond);

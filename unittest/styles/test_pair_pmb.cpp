@@ -457,6 +457,7 @@ TEST(PairPMB, BadInputGivesClearErrors)
       {"pair_style pdem/pmb 0.003 partial_volume maybe", "keyword partial_volume expects yes or no"},
       {"pair_style pdem/pmb 0.003 partial_volume", "keyword partial_volume needs a value"},
       {"pair_style pdem/pmb 0.003 colour red", "unknown keyword 'colour'"},
+      {"pair_style pdem/pmb 0.003 surface_correction maybe", "keyword surface_correction expects yes or no"},
       {"pair_coeff 1 1 E abc rho 2200 s0 1e-3", "keyword E expects a number (Young's modulus, Pa), got 'abc'"},
       {"pair_coeff 1 1 E -1 rho 2200 s0 1e-3", "keyword E expects a positive number"},
       {"pair_coeff 1 1 E 1e9 rho 0 s0 1e-3", "keyword rho expects a positive number"},
@@ -542,4 +543,37 @@ TEST(PairPMB, VirialMatchesBruteForceSum)
     // compute stress/atom is minus the per-atom virial (pressure * volume units).
     EXPECT_NEAR(-per_atom.global_compute("ssum", k), W[k], 1e-9 * scale * volume) << "stress/atom sum " << k;
   }
+}
+
+// Surface correction (volume method): a bond is stiffened by the mean of its ends' factors
+// V_bulk / V_family. Two points with one bond: each family is one volume V, while a complete
+// family on this simple cubic lattice (delta = 1.5 dx, no partial volumes) holds the 6 + 12 points
+// with |n|^2 <= 2.25, so the force is 18 times the uncorrected one. In a periodic lattice every
+// family is complete and the correction changes nothing.
+TEST(PairPMB, SurfaceCorrectionScalesCutFamiliesOnly)
+{
+  const double r0 = 0.001, V = 1e-9, delta = 0.0015, s = 2.0e-4;
+  {
+    LammpsSession lmp;
+    lmp.run(two_points(r0, V, delta, "s0 1e-3"));
+    lmp.run("pair_style pdem/pmb 0.0015 partial_volume no surface_correction yes\n"
+            "pair_coeff 1 1 E 22.35e9 rho 2200 s0 1e-3\nrun 0");
+    lmp.run(fmt::format("set atom 2 x {}\nrun 0", r0 * (1.0 + s)));
+    const double expected = micromodulus(delta) * s * V * V * 18.0;
+    EXPECT_NEAR(lmp.gather("f", 3)[0], expected, 1e-10 * expected);
+  }
+  std::vector<double> forces[2];
+  for (int corrected = 0; corrected < 2; corrected++) {
+    LammpsSession lmp;
+    const double dx = 0.001;
+    lmp.run(block(dx, 8, 8, 8, fmt::format("pdem/pmb {} surface_correction {}", 3.0 * dx, corrected ? "yes" : "no"),
+                  fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho), "p p p"));
+    lmp.run("run 0\ndisplace_atoms all random 1e-5 1e-5 1e-5 123 units box\nrun 0");
+    forces[corrected] = lmp.gather("f", 3);
+  }
+  double worst = 0.0, scale = 0.0;
+  for (size_t k = 0; k < forces[0].size(); k++)
+    worst = std::max(worst, std::fabs(forces[0][k] - forces[1][k])), scale = std::max(scale, std::fabs(forces[0][k]));
+  // Complete families: factor 1 up to the round-off of the two family-volume sums (~1e-15).
+  EXPECT_LE(worst, 1e-12 * scale);
 }
