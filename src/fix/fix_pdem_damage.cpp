@@ -25,6 +25,7 @@
 #include <numeric>
 #include <regex>
 #include <sys/stat.h>
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -44,9 +45,12 @@ std::string group_name(bigint step) { return fmt::format("step_{:012d}", step); 
 // Per-point record layout in the gather buffer.
 constexpr int base_values = 1 + 1 + 3 + 3 + 3 + 3 + 1;    // id, type, x0, x, u, v, damage
 
-// Writes an n x cols double dataset, chunked and compressed (HDF5 needs a non-empty chunk).
-void write_dataset(hid_t group, const char *name, const std::vector<double> &data, hsize_t n, hsize_t cols)
+// Writes an n x cols dataset of doubles or 64-bit integers, chunked and compressed (HDF5 needs a
+// non-empty chunk, so an empty snapshot is written contiguous).
+template <class T> void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hsize_t cols)
 {
+  const hid_t type = std::is_same<T, double>::value ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG;
+  const hsize_t n = data.size() / cols;
   const hsize_t dims[2] = {n, cols};
   const int rank = cols > 1 ? 2 : 1;
   hid_t space = H5Screate_simple(rank, dims, nullptr);
@@ -56,25 +60,8 @@ void write_dataset(hid_t group, const char *name, const std::vector<double> &dat
     H5Pset_chunk(props, rank, chunk);
     H5Pset_deflate(props, 4);
   }
-  hid_t set = H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, props, H5P_DEFAULT);
-  if (n > 0) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  H5Dclose(set);
-  H5Pclose(props);
-  H5Sclose(space);
-}
-
-void write_ints(hid_t group, const char *name, const std::vector<long long> &data)
-{
-  const hsize_t n = data.size();
-  hid_t space = H5Screate_simple(1, &n, nullptr);
-  hid_t props = H5Pcreate(H5P_DATASET_CREATE);
-  if (n > 0) {
-    const hsize_t chunk = std::min<hsize_t>(n, 65536);
-    H5Pset_chunk(props, 1, &chunk);
-    H5Pset_deflate(props, 4);
-  }
-  hid_t set = H5Dcreate2(group, name, H5T_NATIVE_LLONG, space, H5P_DEFAULT, props, H5P_DEFAULT);
-  if (n > 0) H5Dwrite(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  hid_t set = H5Dcreate2(group, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  if (n > 0) H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
   H5Dclose(set);
   H5Pclose(props);
   H5Sclose(space);
@@ -297,14 +284,14 @@ void FixDamageOutput::write_snapshot()
   write_attribute<long long>(group, "step", H5T_NATIVE_LLONG, update->ntimestep);
   const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   write_attribute<double>(group, "time", H5T_NATIVE_DOUBLE, time);
-  write_ints(group, "id", ids);
-  write_ints(group, "type", types);
-  write_dataset(group, "x0", x0s, n, 3);
-  write_dataset(group, "x", xs, n, 3);
-  write_dataset(group, "u", us, n, 3);
-  write_dataset(group, "v", vs, n, 3);
-  write_dataset(group, "damage", damage, n, 1);
-  for (int f = 0; f < nfields; f++) write_dataset(group, fields[f].label.c_str(), extras[f], n, 1);
+  write_dataset(group, "id", ids, 1);
+  write_dataset(group, "type", types, 1);
+  write_dataset(group, "x0", x0s, 3);
+  write_dataset(group, "x", xs, 3);
+  write_dataset(group, "u", us, 3);
+  write_dataset(group, "v", vs, 3);
+  write_dataset(group, "damage", damage, 1);
+  for (int f = 0; f < nfields; f++) write_dataset(group, fields[f].label.c_str(), extras[f], 1);
   H5Gclose(group);
   // Flushed and closed at every snapshot: a killed run keeps everything written so far.
   H5Fflush(h5, H5F_SCOPE_GLOBAL);

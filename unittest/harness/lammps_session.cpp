@@ -3,6 +3,7 @@
 #include "library.h"
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -113,6 +114,30 @@ std::vector<double> LammpsSession::gather(const std::string &name, int count)
   std::vector<double> data(static_cast<size_t>(natoms()) * count, NAN);
   lammps_gather(lmp, name.c_str(), 1, count, data.data());
   return data;
+}
+
+std::string two_sphere_scene(double R, double gap, double v, const std::string &pair_lines,
+                             const std::string &preamble)
+{
+  return fmt::format(R"({6}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
+create_box 1 box
+create_atoms 1 single {0} 0 0 units box
+create_atoms 1 single {1} 0 0 units box
+set group all diameter {2}
+set group all density 7833
+velocity all set 0 0 0 units box
+set atom 1 vx {3}
+set atom 2 vx {4}
+{5}
+fix nve all nve/sphere
+)",
+                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, pair_lines, preamble);
 }
 
 std::string scratch_path(const std::string &file)

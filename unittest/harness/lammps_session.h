@@ -79,6 +79,13 @@ void compare_one_and_all_ranks(Scenario scenario, Compare compare)
   }
 }
 
+// Two spheres of density 7833 (steel) and radius R on the x axis, `gap` apart, approaching at
+// relative speed v (atom 1 from -x at +v/2, atom 2 from +x at -v/2), in a fixed 0.2 m box, with
+// atom style sphere and ghost velocities; then `pair_lines` and fix nve/sphere. `preamble` goes
+// first (newton, processors).
+std::string two_sphere_scene(double R, double gap, double v, const std::string &pair_lines,
+                             const std::string &preamble = "");
+
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);
 

@@ -76,30 +76,10 @@ namespace {
 
 std::string two_spheres(double R, double gap, double v, const std::string &fix)
 {
-  return fmt::format(R"(
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
-create_box 1 box
-create_atoms 1 single {0} 0 0 units box
-create_atoms 1 single {1} 0 0 units box
-set group all diameter {2}
-set group all density 7833
-velocity all set 0 0 0 units box
-set atom 1 vx {3}
-set atom 2 vx {4}
-pair_style pdem/hertz/mindlin
-pair_coeff * * E 206e9 nu 0.28
-fix nve all nve/sphere
-timestep 1e-5
-{5}
-)",
-                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v,
-                     fix.empty() ? "thermo_style custom step time dt"
-                                 : fix + "\nthermo_style custom step time dt f_a[1] f_a[2] f_a[3]");
+  return PDEM::test::two_sphere_scene(R, gap, v, "pair_style pdem/hertz/mindlin\npair_coeff * * E 206e9 nu 0.28") +
+      "timestep 1e-5\n" +
+      (fix.empty() ? "thermo_style custom step time dt\n"
+                   : fix + "\nthermo_style custom step time dt f_a[1] f_a[2] f_a[3]\n");
 }
 
 }    // namespace

@@ -29,30 +29,11 @@ struct Hertz {    // closed-form elastic impact of two spheres
   double time() const { return 2.9433 * overlap() / v; }
 };
 
-// Two spheres of radius R on the x axis, gap `gap`, approaching at relative speed v.
+// Two steel spheres of radius R on the x axis, gap `gap`, approaching at relative speed v.
 std::string two_spheres(double R, double gap, double v, const std::string &coeff,
                         const std::string &style = "pdem/hertz/mindlin", const std::string &preamble = "")
 {
-  return fmt::format(R"({6}
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
-create_box 1 box
-create_atoms 1 single {0} 0 0 units box
-create_atoms 1 single {1} 0 0 units box
-set group all diameter {2}
-set group all density {3}
-velocity all set 0 0 0 units box
-set atom 1 vx {4}
-set atom 2 vx {5}
-pair_style {7}
-{8}
-fix nve all nve/sphere
-)",
-                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, rho_steel, 0.5 * v, -0.5 * v, preamble, style, coeff);
+  return PDEM::test::two_sphere_scene(R, gap, v, "pair_style " + style + "\n" + coeff, preamble);
 }
 
 struct Impact {

@@ -16,27 +16,9 @@ namespace {
 
 std::string two_spheres(double v, double dt)
 {
-  return fmt::format(R"(
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
-create_box 1 box
-create_atoms 1 single -0.0101 0 0 units box
-create_atoms 1 single 0.0101 0 0 units box
-set group all diameter 0.02
-set group all density 7833
-velocity all set 0 0 0 units box
-set atom 1 vx {0}
-set atom 2 vx {1}
-pair_style pdem/hertz/mindlin
-pair_coeff * * E 206e9 nu 0.28
-fix nve all nve/sphere
-timestep {2}
-)",
-                     0.5 * v, -0.5 * v, dt);
+  // R = 10 mm, 0.2 mm apart.
+  return PDEM::test::two_sphere_scene(0.01, 2e-4, v, "pair_style pdem/hertz/mindlin\npair_coeff * * E 206e9 nu 0.28") +
+      fmt::format("timestep {}\n", dt);
 }
 
 }    // namespace
