@@ -77,3 +77,8 @@ add_test(NAME example_normal_impact_np2
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/normal-impact)
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
+
+# Every style fed malformed input through the launcher: each case must end in a clear LAMMPS error.
+add_test(NAME bad_input_sweep
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/bad_input_sweep.py" --build "${PROJECT_BINARY_DIR}")
+set_tests_properties(bad_input_sweep PROPERTIES TIMEOUT 900)

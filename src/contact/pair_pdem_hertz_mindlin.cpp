@@ -257,10 +257,27 @@ void PairHertzMindlin::init_style()
   bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
   overlap_warned = false;
 
-  // Largest radius of each type, for the communication cutoff.
+  // Largest radius of each type, for the communication cutoff; every touching atom needs a
+  // positive radius and mass (a zero radius never touches, a zero mass would divide by zero).
   std::vector<double> local(atom->ntypes + 1, 0.0);
-  for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int t = atom->type[i];
+    if (touches_any(t)) {
+      if (!(atom->radius[i] > 0.0) || !(atom->rmass[i] > 0.0))
+        error->one(FLERR, "Pair pdem/hertz/mindlin: atom {} of type {} has radius {} and mass {}; contact needs both "
+                          "positive (set ... diameter, set ... density or mass)",
+                   atom->tag[i], t, atom->radius[i], atom->rmass[i]);
+    }
+    local[t] = std::max(local[t], atom->radius[i]);
+  }
   MPI_Allreduce(local.data(), max_radius, atom->ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+bool PairHertzMindlin::touches_any(int t) const
+{
+  for (int u = 1; u <= atom->ntypes; u++)
+    if (setflag[std::min(t, u)][std::max(t, u)]) return true;
+  return false;
 }
 
 double PairHertzMindlin::init_one(int i, int j)

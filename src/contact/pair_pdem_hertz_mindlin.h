@@ -59,6 +59,7 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
 
   void allocate();
   void derive_pair(int i, int j);
+  bool touches_any(int type) const;    // some pair with this type is set explicitly
   template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void eval(int eflag, int vflag);
 };
 

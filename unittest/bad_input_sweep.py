@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Bad-input sweep: every PDEM style fed malformed input, run as a user runs a deck.
+
+Each case is a complete deck run through tools/pdem-lmp (serial, 60 s limit). A case passes when
+LAMMPS stops with a non-zero exit, an "ERROR" line that contains the expected words, and no crash
+(signal), hang (time-out) or NaN in the output. Prints one line per case and "N passed, N failed".
+
+usage: bad_input_sweep.py [--build BUILD_DIR]
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+PD = """units si
+atom_style hybrid sphere peri
+atom_modify map array
+comm_modify vel yes
+lattice sc 0.001
+region box block 0 4 0 4 0 4
+create_box 2 box
+create_atoms 1 box
+set type 1 volume 1e-9
+set type 1 mass 2.2e-6
+set type 1 diameter 0.001
+"""
+PMB = "pair_style pdem/pmb 0.0030001\npair_coeff 1 1 E 22.35e9 rho 2200 s0 5e-4\n"
+GOOD = PD + "pair_style pdem/pmb 0.0030001\n"
+SPHERES = """units si
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+region box block 0 1 0 1 0 1 units box
+create_box 1 box
+create_atoms 1 single 0.5 0.5 0.5 units box
+set type 1 diameter 0.01
+set type 1 density 7800
+"""
+HM = "pair_style pdem/hertz/mindlin\npair_coeff * * E 206e9 nu 0.28\n"
+
+CASES = [
+    # pair pdem/pmb
+    ("pmb: no horizon", PD + "pair_style pdem/pmb\n", "expected 'pair_style pdem/pmb <horizon>"),
+    ("pmb: zero horizon", PD + "pair_style pdem/pmb 0\n", "must be a positive length"),
+    ("pmb: negative horizon", PD + "pair_style pdem/pmb -1e-3\n", "must be a positive length"),
+    ("pmb: text horizon", PD + "pair_style pdem/pmb wide\n", "must be a positive length"),
+    ("pmb: unknown keyword", PD + "pair_style pdem/pmb 0.003 fast yes\n", "unknown keyword 'fast'"),
+    ("pmb: missing E", GOOD + "pair_coeff 1 1 rho 2200 s0 5e-4\n", "needs E, rho and one of s0 or G0"),
+    ("pmb: zero E", GOOD + "pair_coeff 1 1 E 0 rho 2200 s0 5e-4\n", "keyword E expects a positive number"),
+    ("pmb: negative rho", GOOD + "pair_coeff 1 1 E 1e9 rho -1 s0 5e-4\n", "keyword rho expects a positive number"),
+    ("pmb: zero s0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 0\n", "keyword s0 expects a positive number"),
+    ("pmb: text G0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 G0 tough\n", "keyword G0 expects a number"),
+    ("pmb: yield above s0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 yield 2e-3\n", "must be below the critical"),
+    ("pmb: Poisson ratio", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 nu 0.3\n", "fixes Poisson's ratio at 1/4"),
+    ("pmb: wrong mass", PD + PMB + "pair_coeff 2 2 E 22.35e9 rho 2200 s0 5e-4\nset type 1 mass 1.0\nrun 0\n",
+     "has mass 1 but rho*volume"),
+    ("pmb: atom style without volume", SPHERES + "pair_style pdem/pmb 0.003\npair_coeff * * E 1e9 rho 2200 s0 1e-3\nrun 0\n",
+     "needs per-atom mass and volume"),
+    ("pmb: type without coefficients", PD + PMB + "run 0\n", "All pair coeffs are not set"),
+    # pair pdem/hertz/mindlin
+    ("contact: unknown style keyword", SPHERES + "pair_style pdem/hertz/mindlin soft\n", "unknown keyword 'soft'"),
+    ("contact: zero E", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 0 nu 0.3\n", "keyword E expects a positive"),
+    ("contact: nu out of range", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.5\n", "Poisson's ratio in (-1, 0.5)"),
+    ("contact: restitution 0", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.3 restitution 0\n", "in (0,1]"),
+    ("contact: negative friction", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.3 friction -0.1\n", ">= 0"),
+    ("contact: missing value", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.3 rolling\n", "needs a value"),
+    ("contact: zero radius", SPHERES + HM + "set type 1 diameter 0.0\nrun 0\n", "contact needs both positive"),
+    ("contact: no ghost velocities", SPHERES.replace("comm_modify vel yes\n", "") + HM + "run 0\n", "needs ghost velocities"),
+    ("contact: atom style without radius", PD.replace("atom_style hybrid sphere peri", "atom_style peri")
+     .replace("set type 1 diameter 0.001\n", "") + HM + "run 0\n", "needs sphere radius"),
+    # fix pdem/adapt
+    ("adapt: no N", SPHERES + HM + "fix a all pdem/adapt\n", "expected 'fix ID group pdem/adapt N"),
+    ("adapt: dtmin above dtmax", SPHERES + HM + "fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8\n", "is larger than dtmax"),
+    ("adapt: negative dtmin", SPHERES + HM + "fix a all pdem/adapt 1 dtmin -1\n", "keyword dtmin expects a positive"),
+    ("adapt: pd safety above 1", SPHERES + HM + "fix a all pdem/adapt 1 pd 2\n", "in (0,1]"),
+    ("adapt: every criterion off", SPHERES + HM + "fix a all pdem/adapt 1 pd off contact off displace off\nrun 0\n",
+     "every criterion"),
+    ("adapt: respa", SPHERES + HM + "run_style respa 2 2\nfix a all pdem/adapt 1\nrun 0\n", "does not support run_style respa"),
+    # fix pdem/damage
+    ("damage: no file", PD + PMB + "fix d all pdem/damage 10\n", "expected 'fix ID group pdem/damage N file.h5"),
+    ("damage: wrong extension", PD + PMB + "fix d all pdem/damage 10 out.dat\n", "must end in .h5 or .hdf5"),
+    ("damage: threshold 1", PD + PMB + "fix d all pdem/damage 10 out.h5 threshold 1\n", "in [0,1)"),
+    ("damage: bad field", PD + PMB + "fix d all pdem/damage 10 out.h5 fields stress\n", "must be c_ID, f_ID or v_name"),
+    ("damage: unknown compute", PD + PMB + "pair_coeff 2 2 E 1e9 rho 2200 s0 1e-3\nfix d all pdem/damage 10 out.h5 fields c_nope\nrun 0\n",
+     "no compute with ID nope"),
+    ("damage: atom style without x0", SPHERES + HM + "fix d all pdem/damage 10 out.h5\n", "needs the reference positions"),
+    # fix pdem/guard, compute pdem/damage/atom
+    ("guard: no N", SPHERES + HM + "fix g all pdem/guard\n", "expected 'fix ID group pdem/guard N'"),
+    ("guard: zero N", SPHERES + HM + "fix g all pdem/guard 0\n", "expected 'fix ID group pdem/guard N'"),
+    ("damage/atom: argument", PD + PMB + "compute c all pdem/damage/atom 3\n", "it takes no arguments"),
+    ("damage/atom: without pdem/pmb", SPHERES + HM + "compute c all pdem/damage/atom\nrun 0\n", "needs pair style pdem/pmb"),
+    # incompatible decks, plugin file
+    ("mix: stock peri/pmb with pdem damage", PD.replace("atom_style hybrid sphere peri", "atom_style peri")
+     .replace("set type 1 diameter 0.001\n", "") + "pair_style peri/pmb\npair_coeff * * 1e22 0.003 5e-4 0.25\n"
+     "compute c all pdem/damage/atom\nrun 0\n", "needs pair style pdem/pmb"),
+    ("launcher: missing plugin file", "plugin load /nonexistent/pdemplugin-missing.so\nunits si\n", "cannot open plugin file"),
+]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=str(ROOT / "build"))
+    args = ap.parse_args()
+    env = dict(os.environ, PDEM_BUILD_DIR=args.build)
+    passed = failed = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, deck, expected in CASES:
+            path = Path(tmp) / "in.case"
+            path.write_text(deck)
+            try:
+                run = subprocess.run([str(ROOT / "tools" / "pdem-lmp"), "-in", str(path), "-log", "none"], cwd=tmp,
+                                     env=env, capture_output=True, text=True, timeout=60)
+                out = run.stdout + run.stderr
+                problems = []
+                if run.returncode == 0:
+                    problems.append("exit code 0")
+                if run.returncode < 0 or "Segmentation" in out or "signal" in out.lower():
+                    problems.append(f"crashed (exit {run.returncode})")
+                if "ERROR" not in out and "pdem-lmp:" not in out:
+                    problems.append("no ERROR line")
+                if expected not in out:
+                    problems.append(f"message lacks '{expected}'")
+                if " nan " in out.lower() or "-nan" in out.lower():
+                    problems.append("NaN in output")
+            except subprocess.TimeoutExpired:
+                problems = ["hung (60 s)"]
+                out = ""
+            if problems:
+                failed += 1
+                print(f"FAIL {name}: {'; '.join(problems)}\n     {out.strip().splitlines()[-3:] if out else ''}")
+            else:
+                passed += 1
+                line = next((l for l in out.splitlines() if "ERROR" in l or "pdem-lmp:" in l), "")
+                print(f"ok   {name}: {line.strip()[:150]}")
+    print(f"bad-input sweep: {len(CASES)} cases tried")
+    print(f"{passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
