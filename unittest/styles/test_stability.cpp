@@ -25,6 +25,11 @@ std::string two_spheres(double v, double dt)
 
 TEST(Stability, GuardStopsOnANonFiniteForceNamingAtomAndStep)
 {
+  // The guard's error comes from the rank that owns the atom (error->one), which aborts an MPI job
+  // by design: check the message in a serial run.
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  if (np > 1) GTEST_SKIP() << "error->one aborts a multi-rank job; checked in the serial run";
   LammpsSession lmp;
   lmp.run(two_spheres(1.0, 1e-7) + "fix g all pdem/guard 1\nrun 5");
   // An infinite external force on atom 2 from step 6 on.
@@ -48,6 +53,10 @@ TEST(Stability, GuardRejectsBadArguments)
 // run deep into each other and the contact style says so, once, naming the pair and the step.
 TEST(Stability, ExtremeOverlapIsReportedNamingThePair)
 {
+  // The warning comes from the rank that evaluates the pair, and only rank 0 writes the log file.
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  if (np > 1) GTEST_SKIP() << "warnings of other ranks do not reach the log; checked in the serial run";
   const std::string log = scratch_path("overlap.log");
   LammpsSession lmp;
   // The spheres then fly out of the box: let LAMMPS drop them rather than stop.
@@ -203,4 +212,28 @@ TEST(Stability, SphereReleasedInExactContact)
   EXPECT_NEAR(x[3 * ball], 0.008, 1e-12) << "no sideways drift from a zero lever arm";
   EXPECT_NEAR(x[3 * ball + 1], 0.008, 1e-12);
   EXPECT_LT(x[3 * ball + 2], 0.0105) << "it rests on the block";
+}
+
+// The 310 m/s hard case on 1 and on 2 ranks (newton on and off). Fragmentation amplifies
+// round-off (a bond at its threshold breaks in one run and not in the other), so the comparison is
+// on what the case is about: the sphere's exit velocity and the summed damage, within 1%.
+TEST(Stability, HardCaseAgreesOnOneAndTwoRanks)
+{
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_stability_np2)";
+  PDEM::test::compare_one_and_all_ranks(
+      [](LammpsSession &lmp, const std::string &preamble) {
+        lmp.run(hard_impact(0.002, "E 205e9 nu 0.3", "0 0 -310",
+                            "compute dsum all reduce sum c_dmg\nthermo_style custom step time c_dsum", preamble));
+        lmp.run("run 600");
+        const auto v = lmp.gather("v", 3);
+        return std::vector<double>{v[v.size() - 1], lmp.global_compute("dsum")};
+      },
+      [](const std::vector<double> &serial, const std::vector<double> &parallel, const std::string &newton) {
+        std::printf("hard case 1 vs 2 ranks (%s): sphere v_z %.6f vs %.6f, damage sum %.4f vs %.4f\n", newton.c_str(),
+                    serial[0], parallel[0], serial[1], parallel[1]);
+        EXPECT_NEAR(parallel[0], serial[0], 0.01 * std::fabs(serial[0])) << newton;
+        EXPECT_NEAR(parallel[1], serial[1], 0.01 * serial[1]) << newton;
+      });
 }
