@@ -116,18 +116,17 @@ std::vector<double> LammpsSession::gather(const std::string &name, int count)
   return data;
 }
 
+std::string contact_box(const std::string &atom_style, double half_width, int ntypes)
+{
+  return fmt::format("units si\natom_style {0}\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
+                     "region box block -{1} {1} -{1} {1} -{1} {1} units box\ncreate_box {2} box\n",
+                     atom_style, half_width, ntypes);
+}
+
 std::string two_sphere_scene(double R, double gap, double v, const std::string &pair_lines,
                              const std::string &preamble)
 {
-  return fmt::format(R"({6}
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
-create_box 1 box
-create_atoms 1 single {0} 0 0 units box
+  return preamble + "\n" + contact_box("sphere", 0.1, 1) + fmt::format(R"(create_atoms 1 single {0} 0 0 units box
 create_atoms 1 single {1} 0 0 units box
 set group all diameter {2}
 set group all density 7833
@@ -137,7 +136,7 @@ set atom 2 vx {4}
 {5}
 fix nve all nve/sphere
 )",
-                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, pair_lines, preamble);
+                     -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, pair_lines);
 }
 
 std::string scratch_path(const std::string &file)

@@ -79,6 +79,10 @@ void compare_one_and_all_ranks(Scenario scenario, Compare compare)
   }
 }
 
+// The start of a contact deck: SI units, `atom_style`, an atom map, ghost velocities, a fixed cubic
+// box [-half_width, half_width]^3 with `ntypes` atom types.
+std::string contact_box(const std::string &atom_style, double half_width, int ntypes);
+
 // Two spheres of density 7833 (steel) and radius R on the x axis, `gap` apart, approaching at
 // relative speed v (atom 1 from -x at +v/2, atom 2 from +x at -v/2), in a fixed 0.2 m box, with
 // atom style sphere and ghost velocities; then `pair_lines` and fix nve/sphere. `preamble` goes

@@ -100,14 +100,7 @@ TEST(PairHertzMindlin, SphereOnPdPointMatchesHertz)
 {
   const double R = 0.005, r = 0.001, v = 2.0, V = 8 * r * r * r, rho_pd = 2200, E_pd = 22.35e9;
   LammpsSession lmp;
-  lmp.run(fmt::format(R"(
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
-create_box 2 box
+  lmp.run(PDEM::test::contact_box("hybrid sphere peri", 0.1, 2) + fmt::format(R"(
 create_atoms 1 single {0} 0 0 units box
 create_atoms 2 single {1} 0 0 units box
 set type 1 diameter {2}
@@ -231,14 +224,7 @@ namespace {
 // Two spheres pressed to a fixed overlap D0; the second one is dragged sideways at speed u.
 std::string sheared_pair(double R, double D0, double u, double mu, const std::string &preamble = "")
 {
-  return fmt::format(R"({5}
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box
-create_box 1 box
+  return preamble + "\n" + PDEM::test::contact_box("sphere", 0.1, 1) + fmt::format(R"(
 create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {0} 0 0 units box
 set group all diameter {1}
@@ -249,7 +235,7 @@ pair_coeff * * E {3} nu {4} friction {6}
 fix drag mover move linear 0 {7} 0 units box
 timestep 1e-7
 )",
-                     2 * R - D0, 2 * R, rho_steel, E_steel, nu_steel, preamble, mu, u);
+                     2 * R - D0, 2 * R, rho_steel, E_steel, nu_steel, 0, mu, u);
 }
 
 }    // namespace
@@ -320,15 +306,8 @@ namespace {
 // 40 steel spheres (R = 5 mm) converging on the centre of a 0.1 m cloud: many collisions.
 std::string sphere_cloud(const std::string &coeff, const std::string &preamble = "")
 {
-  return fmt::format(R"({1}
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.5 0.5 -0.5 0.5 -0.5 0.5 units box
+  return preamble + "\n" + PDEM::test::contact_box("sphere", 0.5, 1) + fmt::format(R"(
 region cloud sphere 0 0 0 0.05 units box
-create_box 1 box
 create_atoms 1 random 40 4242 cloud overlap 0.0101 units box
 set group all diameter 0.01
 set group all density {2}
@@ -347,7 +326,7 @@ thermo_style custom step c_ke c_rke c_pe
 thermo_modify norm no
 timestep 5e-7
 )",
-                     coeff, preamble, rho_steel);
+                     coeff, 0, rho_steel);
 }
 
 struct Totals {
@@ -504,14 +483,7 @@ TEST(PairHertzMindlin, BondedPdPointsDoNotTouchBrokenOnesDo)
 {
   const double r = 0.0005, V = 8 * r * r * r, rho = 2200, E = 22.35e9;
   auto scene = [&](double s0) {
-    return fmt::format(R"(
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
-create_box 1 box
+    return PDEM::test::contact_box("hybrid sphere peri", 0.01, 1) + fmt::format(R"(
 create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {0} 0 0 units box
 set type 1 diameter {1}
