@@ -132,9 +132,11 @@ def check(args, extra):
     checks.append(("every sphere fired", result["inserted"] >= 1))
     checks.append(("removed = inserted - present (result line)",
                    result["removed"] == result["inserted"] - result["present"]))
-    ok_rows = [abs(r["c_frag[7]"] - r["c_frag[4]"] - r["c_frag[8]"]) <= tol for r in rows]
+    # Target mass = present target points + removed debris; eroded = detached present + removed.
+    ok_rows = [abs(r["v_mtarget"] - r["c_frag[4]"] - r["v_eroded"]) <= tol for r in rows]
     checks.append((f"target = main body + eroded at all {len(rows)} thermo rows", bool(rows) and all(ok_rows)))
-    checks.append(("target mass constant", all(abs(r["c_frag[7]"] - result["target_mass"]) <= tol for r in rows)))
+    checks.append(("target mass constant (removed debris counted)",
+                   all(abs(r["v_mtarget"] - result["target_mass"]) <= tol for r in rows)))
     checks.append(("removed = inserted - present at every thermo row",
                    all(r["v_removed"] == r["v_inserted"] - r["v_present"] for r in rows)))
     rate_ok = result["erosion_rate"] >= 0 and math.isfinite(result["erosion_rate"]) and \

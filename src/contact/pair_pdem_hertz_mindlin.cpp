@@ -9,6 +9,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -276,6 +277,15 @@ void PairHertzMindlin::init_style()
     local[t] = std::max(local[t], atom->radius[i]);
   }
   MPI_Allreduce(local.data(), max_radius, atom->ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+  // Spheres that fix pour or fix deposit will insert during the run count too: each reports the
+  // largest radius it inserts of a type through Fix::extract("radius"), as stock granular styles use.
+  for (const char *inserter : {"^pour", "^deposit"})
+    for (auto *fix : modify->get_fix_by_style(inserter))
+      for (int t = 1; t <= atom->ntypes; t++) {
+        int type_in_dim_out = t;
+        const auto *radius = static_cast<const double *>(fix->extract("radius", type_in_dim_out));
+        if (radius && type_in_dim_out == 0) max_radius[t] = std::max(max_radius[t], *radius);
+      }
 }
 
 bool PairHertzMindlin::touches_any(int t) const

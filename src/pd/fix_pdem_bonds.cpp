@@ -23,12 +23,14 @@ FixBonds::FixBonds(LAMMPS *lmp, int narg, char **arg) : FixPerAtomRecords(lmp, n
 void FixBonds::set_arrays(int i)
 {
   npartner[i] = 0;
+  owner[i] = 0;
   family_volume[i] = broken_volume[i] = 0.0;
 }
 
 FixBonds::~FixBonds()
 {
   memory->destroy(npartner);
+  memory->destroy(owner);
   memory->destroy(partner);
   memory->destroy(ref_length);
   memory->destroy(broken);
@@ -49,6 +51,7 @@ void FixBonds::grow_bond_arrays(int nrows)
 void FixBonds::grow_arrays(int nmax)
 {
   memory->grow(npartner, nmax, "pdem/bonds:npartner");
+  memory->grow(owner, nmax, "pdem/bonds:owner");
   memory->grow(family_volume, nmax, "pdem/bonds:family_volume");
   memory->grow(broken_volume, nmax, "pdem/bonds:broken_volume");
   nmax_local = nmax;
@@ -90,6 +93,7 @@ void FixBonds::set_width(int width, bool with_plastic_set)
 void FixBonds::copy_arrays(int i, int j, int)
 {
   npartner[j] = npartner[i];
+  owner[j] = owner[i];
   family_volume[j] = family_volume[i];
   broken_volume[j] = broken_volume[i];
   const int n = npartner[i];
@@ -100,13 +104,14 @@ void FixBonds::copy_arrays(int i, int j, int)
   if (has_plastic_set) std::memcpy(plastic_set[j], plastic_set[i], n * sizeof(double));
 }
 
-// One atom's family as doubles: n, family volume, broken volume, then per bond
+// One atom's family as doubles: n, owner ID, family volume, broken volume, then per bond
 // (partner ID, reference length, broken flag[, plastic set]).
 int FixBonds::pack_exchange(int i, double *buf)
 {
   int m = 0;
   const int n = npartner[i];
   buf[m++] = n;
+  buf[m++] = ubuf(owner[i]).d;
   buf[m++] = family_volume[i];
   buf[m++] = broken_volume[i];
   for (int p = 0; p < n; p++) {
@@ -124,6 +129,7 @@ int FixBonds::unpack_exchange(int i, double *buf)
   const int n = static_cast<int>(buf[m++]);
   if (n > max_partners) error->one(FLERR, "PDEM/BONDS: received a family of {} bonds, wider than {}", n, max_partners);
   npartner[i] = n;
+  owner[i] = (tagint) ubuf(buf[m++]).i;
   family_volume[i] = buf[m++];
   broken_volume[i] = buf[m++];
   for (int p = 0; p < n; p++) {
@@ -162,7 +168,7 @@ double FixBonds::memory_usage()
 {
   const double per_bond = sizeof(tagint) + sizeof(double) + sizeof(unsigned char) +
       (has_plastic_set ? sizeof(double) : 0.0);
-  return (double) nmax_local * (sizeof(int) + 2.0 * sizeof(double) + max_partners * per_bond);
+  return (double) nmax_local * (sizeof(int) + sizeof(tagint) + 2.0 * sizeof(double) + max_partners * per_bond);
 }
 
 }    // namespace PDEM

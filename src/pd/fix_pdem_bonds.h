@@ -42,6 +42,7 @@ class FixBonds : public FixPerAtomRecords {
   bool has_plastic_set = false;
 
   int *npartner = nullptr;                   // family size of each atom
+  LAMMPS_NS::tagint *owner = nullptr;        // the atom's ID when its family was built (IDs must not change)
   LAMMPS_NS::tagint **partner = nullptr;     // partner atom IDs, ascending
   double **ref_length = nullptr;             // |X_j - X_i| in the reference configuration
   unsigned char **broken = nullptr;          // 1 once the bond has broken (never heals)
@@ -52,7 +53,7 @@ class FixBonds : public FixPerAtomRecords {
  private:
   int nmax_local = 0;
   void grow_bond_arrays(int nrows);
-  int values_per_atom(int n) const { return 3 + n * (has_plastic_set ? 4 : 3); }
+  int values_per_atom(int n) const { return 4 + n * (has_plastic_set ? 4 : 3); }
 };
 
 }    // namespace PDEM

@@ -385,6 +385,7 @@ void PairPMB::build_families()
   for (int i = 0; i < nlocal; i++) {
     const auto &fam = family[i];
     bonds->npartner[i] = static_cast<int>(fam.size());
+    bonds->owner[i] = atom->tag[i];
     bonds->broken_volume[i] = 0.0;
     bonds->family_volume[i] = 0.0;
     for (size_t p = 0; p < fam.size(); p++) {
@@ -431,18 +432,23 @@ void PairPMB::compile_bond_list()
     error->one(FLERR, "Pair pdem/pmb: surface correction factors are missing for ghost atoms");
 
   bond_list.clear();
+  unresolved_partners.clear();
   first_bond.assign(nlocal + 1, 0);
   for (int i = 0; i < nlocal; i++) {
     first_bond[i] = static_cast<int>(bond_list.size());
     const int n = bonds->npartner[i];
     const int ti = type[i];
+    if (n > 0 && bonds->owner[i] != tag[i])
+      error->one(FLERR, "Pair pdem/pmb: atom IDs changed after the bond families were built (atom {} was atom "
+                        "{}); families name their partners by ID: delete PD points with 'delete_atoms ... "
+                        "compress no' and do not use 'reset_atoms id'", tag[i], bonds->owner[i]);
     for (int p = 0; p < n; p++) {
       if (bonds->broken[i][p]) continue;
-      const int mapped = atom->map(bonds->partner[i][p]);
-      if (mapped < 0)
-        error->one(FLERR, "Pair pdem/pmb: bond partner {} of atom {} is not within the ghost cutoff {} on "
-                          "this rank; an intact bond has grown beyond it",
-                   bonds->partner[i][p], tag[i], comm->cutghostuser);
+      const int mapped = local_index_of(bonds->partner[i][p]);
+      if (mapped < 0) {    // deleted, or beyond the ghost cutoff: resolve_missing_partners() decides
+        unresolved_partners.emplace_back(i, p);
+        continue;
+      }
       const int j = domain->closest_image(i, mapped);
       if (j < nlocal && j < i) continue;    // listed from j's side
       ListedBond bond;
@@ -486,7 +492,7 @@ bool PairPMB::refresh_ghost_partners()
     for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
       ListedBond &bond = bond_list[b];
       if (bond.slot_j != ghost_slot) continue;
-      const int mapped = atom->map(bonds->partner[i][bond.slot_i]);
+      const int mapped = local_index_of(bonds->partner[i][bond.slot_i]);
       if (mapped < 0) return false;
       const int j = domain->closest_image(i, mapped);
       if (j < nlocal) return false;
@@ -494,6 +500,67 @@ bool PairPMB::refresh_ghost_partners()
     }
   }
   return true;
+}
+
+// atom->map() without reading past the map array: a deleted atom's ID may exceed its length.
+int PairPMB::local_index_of(tagint tag) const
+{
+  if (atom->map_style == Atom::MAP_ARRAY && tag > atom->map_tag_max) return -1;
+  return atom->map(tag);
+}
+
+// A partner that no rank's list could find after a reneighbouring is either deleted (fix
+// evaporate, delete_atoms) or beyond the ghost cutoff. A deleted partner's bonds count as broken
+// from now on (the point is gone, so is its share of the family); a partner that still exists is
+// an error, as before. Collective: called on every rank whenever the list may have changed. Costs
+// one integer reduction unless a partner is missing.
+void PairPMB::resolve_missing_partners()
+{
+  const int nlocal_missing = static_cast<int>(unresolved_partners.size());
+  int nmissing = 0;
+  MPI_Allreduce(&nlocal_missing, &nmissing, 1, MPI_INT, MPI_SUM, world);
+  if (nmissing == 0) return;
+
+  std::vector<tagint> wanted;
+  for (const auto &[i, p] : unresolved_partners) wanted.push_back(bonds->partner[i][p]);
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  int nwanted = static_cast<int>(wanted.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Allgather(&nwanted, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int r = 1; r < comm->nprocs; r++) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<tagint> all(offsets.back() + counts.back());
+  MPI_Allgatherv(wanted.data(), nwanted, MPI_LMP_TAGINT, all.data(), counts.data(), offsets.data(),
+                 MPI_LMP_TAGINT, world);
+  // Owned by some rank = it exists.
+  tagint here = 0, exists = 0;
+  for (const tagint t : all) {
+    const int m = local_index_of(t);
+    if (m >= 0 && m < atom->nlocal) here = std::max(here, t);
+  }
+  MPI_Allreduce(&here, &exists, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  if (exists > 0)
+    error->all(FLERR, "Pair pdem/pmb: atom {} is an intact bond partner of a point on another rank but not "
+                      "within its ghost cutoff {}; an intact bond has grown beyond it",
+               exists, comm->cutghostuser);
+
+  // The partner's volume and spacing went with it: take the point's own (exact on one lattice).
+  const double *vfrac = atom->vfrac;
+  for (const auto &[i, p] : unresolved_partners) {
+    if (bonds->broken[i][p]) continue;
+    bonds->broken[i][p] = 1;
+    const double r0 = bonds->ref_length[i][p];
+    const double beta = partial_volume ? laws::partial_volume_factor(r0, horizon, std::cbrt(vfrac[i])) : 1.0;
+    bonds->broken_volume[i] += beta * vfrac[i];
+  }
+  // A point left without intact bonds is fully damaged, whatever the volume estimate gave.
+  for (const auto &[i, p] : unresolved_partners) {
+    const int n = bonds->npartner[i];
+    if (std::all_of(bonds->broken[i], bonds->broken[i] + n, [](unsigned char b) { return b != 0; }))
+      bonds->broken_volume[i] = bonds->family_volume[i];
+    else bonds->broken_volume[i] = std::min(bonds->broken_volume[i], bonds->family_volume[i]);
+  }
+  unresolved_partners.clear();
 }
 
 double PairPMB::partial_volume_of(int i, int j, double ref_length) const
@@ -693,7 +760,9 @@ void PairPMB::compute(int eflag, int vflag)
   if (!bonds || !bonds->built)
     error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", bonds_fix_id);
   if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
+  const bool list_may_change = list_stale || neighbor->ago == 0;    // the same on every rank
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
+  if (list_may_change) resolve_missing_partners();
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
       : (eflag_either || vflag_either)          ? int(Tally::global)

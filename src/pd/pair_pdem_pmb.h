@@ -115,6 +115,10 @@ class PairPMB : public LAMMPS_NS::Pair {
   void compile_bond_list();
   void exchange_surface_factors();
   bool refresh_ghost_partners();
+  // Intact bonds whose partner this rank could not find when compiling the list: (point, slot).
+  std::vector<std::pair<int, int>> unresolved_partners;
+  void resolve_missing_partners();
+  int local_index_of(LAMMPS_NS::tagint tag) const;
   double lattice_spacing_max() const;
   void break_bond(int i, ListedBond &bond);
   double partial_volume_of(int i, int j, double ref_length) const;    // beta of bond i-j

@@ -5,8 +5,8 @@
 //   obstacles put in the inlet on purpose, three size classes);
 // - the same seed gives the same insertion points (also on 1 and 2 ranks), another seed others;
 // - the spheres have the requested speed and angle when inserted and when they reach the target,
-//   and they do hit it (they bounce back), also when inserted in the middle of a run (which needs
-//   the example's parked sphere: see the disabled test);
+//   and they do hit it (they bounce back), also when inserted in the middle of a run, larger than
+//   any sphere present when it started (pdem/hertz/mindlin takes fix deposit's radii);
 // - spent spheres are removed and counted: removed = inserted - present at every check, no atom
 //   is lost, and the target mass equals main body + eroded mass (compute pdem/fragments) at every
 //   check while the block erodes;
@@ -41,7 +41,6 @@ struct Stream {
   int seed = 4728;
   std::vector<double> diameters = {0.004};    // size classes, equally likely
   bool move = true;         // false: no integrator (nothing moves: spheres pile up in the inlet)
-  bool park = true;         // the parked sphere of the largest class (see the example deck)
   bool remove = false;      // fix evaporate of spheres that leave the scene
   int obstacles = 0;        // spheres and loose PD points put on the inlet plane beforehand
   int loose = 0;            // loose PD points of the target beside the block (eroded from the start)
@@ -81,7 +80,7 @@ std::string molecule_file()
   return path;
 }
 
-// The scene: the PD block (bottom layer held), the parked sphere, obstacles, the stream.
+// The scene: the PD block (bottom layer held), obstacles, the stream.
 std::string scene(const Stream &s, const std::string &preamble = "")
 {
   const double c = 4 * dx, h = 0.5 * s.patch, zin = s.zin(), m = s.rmax() + dx;
@@ -124,7 +123,6 @@ create_atoms 1 region block
 {loose}
 group target type 1
 group balls type 2
-{park}
 {obstacles}
 group fixed type 2
 set type 1 diameter {dx}
@@ -159,7 +157,6 @@ timestep {dt}
                      fmt::arg("preamble", preamble), fmt::arg("dx", dx), fmt::arg("V", dx * dx * dx),
                      fmt::arg("mpd", rho_pd * dx * dx * dx), fmt::arg("dmax", 2 * s.rmax()),
                      fmt::arg("rho_ball", rho_ball), fmt::arg("rho_pd", rho_pd),
-                     fmt::arg("park", s.park ? fmt::format("create_atoms 2 single {} {} {} units box", c, c, -m - s.rmax()) : ""),
                      fmt::arg("obstacles", obstacles), fmt::arg("loose", loose), fmt::arg("mol", mol), fmt::arg("molfrac", molfrac),
                      fmt::arg("ixlo", c - h - s.shift()), fmt::arg("ixhi", c + h - s.shift()),
                      fmt::arg("iylo", c - h), fmt::arg("iyhi", c + h), fmt::arg("zin", zin),
@@ -201,7 +198,7 @@ std::pair<double, int> closest(const std::vector<double> &x, const std::vector<d
 std::vector<Insertion> run_stream(LammpsSession &lmp, const Stream &s, int slots)
 {
   std::vector<Insertion> out;
-  const int before = lmp.natoms() - inserted(lmp);    // target, parked sphere, obstacles
+  const int before = lmp.natoms() - inserted(lmp);    // target, obstacles
   int have = 0;
   for (int slot = 0; slot < slots && have < s.count && !::testing::Test::HasFailure(); slot++) {
     // Insertions at steps 1, 1 + every, 1 + 2 every, ...: each run ends on an insertion step.
@@ -346,34 +343,20 @@ TEST(ErosionStream, SpheresArriveWithTheRequestedSpeedAndAngle)
   }
 }
 
-// The plugin sizes its contact cutoffs from the atoms present when a run starts, and a sphere that
-// fix deposit inserts during a run, larger than every type-2 atom at its start, is not seen by the
-// PD points until the next run: it runs into the block at full speed. One continuous run (the
-// sphere is inserted at step 1 and reaches the block at about step 1460) with the parked sphere of
-// the example deck: the sphere bounces off.
-double vz_after_one_run(bool park)
+// A sphere that fix deposit inserts during a run, larger than every type-2 atom present when the run
+// started (there is none), must be seen by the PD points: pdem/hertz/mindlin sizes its contact
+// cutoffs from the atoms present and from the radii fix deposit reports. One continuous run (the
+// sphere is inserted at step 1 and reaches the block at about step 1460): it bounces off. Before
+// the radii were taken from fix deposit it ran through at full speed (vz = -60 m/s at step 3000).
+TEST(ErosionStream, SphereInsertedDuringARunIsSeenByTheTarget)
 {
   Stream s;
-  s.park = park;
   s.count = 1;
   LammpsSession lmp;
   lmp.run(scene(s) + "run 3000");
   EXPECT_EQ(inserted(lmp), 1);
   const int id = lmp.natoms();    // the stream sphere has the largest ID
-  return lmp.gather("v", 3)[3 * (id - 1) + 2];
-}
-
-TEST(ErosionStream, SpheresInsertedDuringARunAreSeenWithAParkedSphere)
-{
-  EXPECT_GT(vz_after_one_run(true), 0.0) << "the sphere did not bounce off the block";
-}
-
-// Without the parked sphere. Disabled until pair pdem/hertz/mindlin asks fix deposit / fix pour for
-// the radii they insert (as stock pair granular does, through Fix::extract("radius")); enable it
-// with that change. Measured now: the sphere still moves down at 60 m/s (vz = -60) at step 3000.
-TEST(ErosionStream, DISABLED_SpheresInsertedDuringARunAreSeenWithoutAParkedSphere)
-{
-  EXPECT_GT(vz_after_one_run(false), 0.0) << "the sphere ran into the block";
+  EXPECT_GT(lmp.gather("v", 3)[3 * (id - 1) + 2], 0.0) << "the sphere ran into the block";
 }
 
 // A normal-incidence stream at 30 m/s: spheres bounce off, leave the scene and are removed by fix

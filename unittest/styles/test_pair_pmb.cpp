@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <set>
 #include <algorithm>
 #include <numeric>
 #include <tuple>
@@ -642,4 +645,115 @@ TEST(PairPMB, SurfaceCorrectionScalesCutFamiliesOnly)
     worst = std::max(worst, std::fabs(forces[0][k] - forces[1][k])), scale = std::max(scale, std::fabs(forces[0][k]));
   // Complete families: factor 1 up to the round-off of the two family-volume sums (~1e-15).
   EXPECT_LE(worst, 1e-12 * scale);
+}
+
+namespace {
+
+// Damage per atom ID from a dump (IDs need not be contiguous once atoms are deleted).
+std::map<long, double> damage_by_id(LammpsSession &lmp, const std::string &file)
+{
+  lmp.run("write_dump all custom " + file + " id c_dmg modify sort id format float %.17g");
+  std::map<long, double> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("ITEM: ATOMS", 0) != 0) {}
+  long id = 0;
+  double d = 0.0;
+  while (in >> id >> d) out[id] = d;
+  return out;
+}
+
+// Expected damage after deleting `gone` (1-based IDs): the deleted share of each initial family,
+// counted from the initial positions x0 (equal volumes, partial_volume no: a count ratio).
+double deleted_share(const std::vector<double> &x0, int i, const std::set<long> &gone, double delta)
+{
+  int family = 0, lost = 0;
+  const int N = static_cast<int>(x0.size() / 3);
+  for (int j = 0; j < N; j++) {
+    if (j == i) continue;
+    double r2 = 0.0;
+    for (int d = 0; d < 3; d++) r2 += std::pow(x0[3 * j + d] - x0[3 * i + d], 2);
+    if (std::sqrt(r2) > delta) continue;
+    family++;
+    lost += gone.count(j + 1) ? 1 : 0;
+  }
+  return family ? double(lost) / family : 0.0;
+}
+
+}    // namespace
+
+// Deleting PD points ends their bonds (they were refused before: a deck could not evaporate
+// debris): `delete_atoms ... compress no` between runs and `fix evaporate` during one. Each
+// surviving point's damage must become the deleted share of its initial family, counted from the
+// initial positions in the test (tolerance 1e-12: a count ratio up to round-off), and the run
+// must go on with finite energies.
+TEST(PairPMB, DeletedPointsEndTheirBonds)
+{
+  const double dx = 0.001, delta = 2.0001 * dx;
+  const int n = 6;
+  LammpsSession lmp;
+  lmp.run(block(dx, n, n, n, fmt::format("pdem/pmb {} partial_volume no", delta),
+                fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)));
+  lmp.run("compute dmg all pdem/damage/atom\nfix nve all nve\ntimestep 1e-8\nrun 0");
+  const auto x0 = lmp.gather("x", 3);
+  const int N = lmp.natoms();
+
+  // Between runs: the top layer (z > 4.5 dx).
+  std::set<long> gone;
+  for (int i = 0; i < N; i++)
+    if (x0[3 * i + 2] > 4.5 * dx) gone.insert(i + 1);
+  lmp.run(fmt::format("region top block INF INF INF INF {} INF units box\n"
+                      "delete_atoms region top compress no\nrun 0", 4.5 * dx));
+  ASSERT_EQ(lmp.natoms(), N - static_cast<int>(gone.size()));
+  auto damage = damage_by_id(lmp, scratch_path("after_delete.dump"));
+  for (const auto &[id, d] : damage)
+    EXPECT_NEAR(d, deleted_share(x0, static_cast<int>(id - 1), gone, delta), 1e-12) << "atom " << id;
+
+  // During a run: fix evaporate removes every point of the next layer (3.5 dx < z < 4.5 dx), a
+  // few per step, while the body vibrates from a small random velocity.
+  int layer = 0;
+  for (int i = 0; i < N; i++)
+    if (x0[3 * i + 2] > 3.5 * dx && x0[3 * i + 2] < 4.5 * dx) gone.insert(i + 1), layer++;
+  ASSERT_GT(layer, 0);
+  lmp.run(fmt::format("velocity all create 1e16 4928 dist gaussian units box\n"
+                      "region next block INF INF INF INF {} {} units box\n"
+                      "fix evap all evaporate 1 7 next 1987\nrun {}\nunfix evap\nrun 10",
+                      3.5 * dx, 4.5 * dx, layer / 7 + 10));
+  ASSERT_EQ(lmp.natoms(), N - static_cast<int>(gone.size()));
+  damage = damage_by_id(lmp, scratch_path("after_evaporate.dump"));
+  for (const auto &[id, d] : damage)
+    EXPECT_NEAR(d, deleted_share(x0, static_cast<int>(id - 1), gone, delta), 1e-12) << "atom " << id;
+  EXPECT_TRUE(std::isfinite(lmp.thermo("pe")) && std::isfinite(lmp.thermo("ke")) && lmp.thermo("ke") > 0.0);
+}
+
+// Atom IDs name the bond partners: a command that renumbers them (delete_atoms with its default
+// compress yes, reset_atoms id) would tie bonds to the wrong points. It must be refused.
+TEST(PairPMB, RenumberedAtomsAreRefused)
+{
+  const double dx = 0.001;
+  LammpsSession lmp;
+  lmp.run(block(dx, 4, 4, 4, "pdem/pmb 0.0020001", fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)));
+  lmp.run("run 0");
+  // The bottom layer holds the lowest IDs: compressing shifts every other ID.
+  const std::string err = lmp.error_of(fmt::format("region bottom block INF INF INF INF INF {} units box\n"
+                                                   "delete_atoms region bottom\nrun 0", 0.5 * dx));
+  EXPECT_NE(err.find("atom IDs changed after the bond families were built"), std::string::npos) << err;
+  EXPECT_NE(err.find("compress no"), std::string::npos) << err;
+}
+
+// On 2 ranks a partner that still exists but lies beyond the ghost cutoff is an error (it must not
+// be mistaken for a deleted point): one corner point is moved across the bar, out of reach.
+TEST(PairPMB, PartnerBeyondTheGhostCutoffIsAnError)
+{
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_pmb_np2)";
+  const double dx = 0.001;
+  LammpsSession lmp;
+  lmp.run("processors * 1 1\n" + block(dx, 16, 3, 3, "pdem/pmb 0.0020001",
+                                       fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)));
+  lmp.run("run 0");
+  const std::string err = lmp.error_of("group one id 1\ndisplace_atoms one move 0.015 0 0 units box\nrun 0");
+  EXPECT_NE(err.find("is an intact bond partner of a point on another rank but not within its ghost cutoff"),
+            std::string::npos) << err;
 }
