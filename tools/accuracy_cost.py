@@ -3,7 +3,7 @@
 doc/accuracy-cost.md with a table and PNG plots (error against wall time and memory, Pareto front
 marked).
 
-Knobs (case normal-impact, the paper's case 1, examples/normal-impact):
+Case normal-impact (the paper's case 1, examples/normal-impact):
   spacing   PD spacing dx = 4, 2.667, 2 mm (2, 3, 4 points through the 8 mm plate; 2 mm is the paper's)
   horizon   m = delta/dx = 2, 3, 4 at dx = 2 mm
   step      fixed dt = 3e-7 ... 2.5e-8 s, and fix pdem/adapt with several safety settings
@@ -11,10 +11,19 @@ Each variant's error is the largest relative error of the four Table 1 quantitie
 penetration, rebound speed, peak force, plate deflection) against the reference run (the finest:
 dx = 2 mm, m = 3, dt = 2.5e-8 s) and, separately, against the paper's PD-DEM column.
 
+Case brittle-cylinder (the paper's case 3 reduced as in the test suite: a 24 x 12 mm glass cylinder
+hit at 160 m/s, measured at 0.8 of the wave-reflection time, examples/brittle-cylinder):
+  spacing   dx = 1, 0.75, 0.5 mm (0.5 mm is the paper's)
+  horizon   m = 2, 3, 4 at dx = 0.5 mm
+  step      the largest step of its adaptive time step, dtmax = 1e-8 (the paper's), 2e-8, 4e-8 s
+Error: the larger of the damaged volume's relative error and the cone angle's error relative to
+the reference (dx = 0.5 mm, m = 3, dtmax = 1e-8 s); a run that forms no cone counts 100%.
+
 Results are kept in a JSON cache next to the page (one entry per variant), so an interrupted sweep
 resumes where it stopped; --fresh discards the cache. Progress: one line per run with an ETA.
 
-usage: tools/accuracy_cost.py [--ranks 2] [--only KNOB,...] [--fresh] [--cache FILE] [--doc FILE]
+usage: tools/accuracy_cost.py [--ranks 2] [--case normal-impact,brittle-cylinder] [--only KNOB,...]
+                              [--fresh] [--cache FILE] [--doc FILE]
 """
 import argparse
 import datetime
@@ -32,43 +41,136 @@ import pdem_machine  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 LAUNCHER = ROOT / "tools" / "pdem-lmp"
-CASE_DIR = ROOT / "examples" / "normal-impact"
-QUANTITIES = ["impactor_max_displacement_mm", "impactor_rebound_velocity_m_s", "max_contact_force_kN",
-              "plate_max_displacement_mm"]
-SHORT = {"impactor_max_displacement_mm": "penetration", "impactor_rebound_velocity_m_s": "rebound",
-         "max_contact_force_kN": "force", "plate_max_displacement_mm": "plate"}
-
-REFERENCE = {"dx": 0.002, "m": 3, "dt": 2.5e-8}
-# (knob, label, deck variables). Every variant simulates 150 us (the contact lasts ~75 us).
-VARIANTS = [("reference", "dx 2 mm, m 3, dt 2.5e-8 s", REFERENCE)]
-VARIANTS += [("spacing", f"dx {dx * 1e3:.3g} mm", {"dx": dx, "m": 3, "dt": 1e-7}) for dx in (0.004, 0.0026667, 0.002)]
-VARIANTS += [("horizon", f"m {m}", {"dx": 0.002, "m": m, "dt": 1e-7}) for m in (2, 4)]
-VARIANTS += [("step", f"fixed dt {dt:g} s", {"dx": 0.002, "m": 3, "dt": dt}) for dt in (3e-7, 2e-7, 5e-8)]
-VARIANTS += [("step", f"adapt pd {s} contact {k}", {"dx": 0.002, "m": 3, "dt": 1e-6, "adapt": "yes", "safety": s,
-                                                     "csteps": k})
-             for s, k in ((0.8, 20), (0.8, 50), (0.5, 50), (0.8, 100))]
-SIM_TIME = 1.5e-4
+LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+MEMORY = re.compile(r"Per MPI rank memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes")
 
 
-def load_compare():
-    return pdem_machine.load_script(CASE_DIR / "compare.py", "normal_impact_compare")
+class NormalImpact:
+    """Case 1: steel sphere on a steel plate, Table 1's four quantities."""
+    name = "normal-impact"
+    folder = ROOT / "examples" / "normal-impact"
+    deck = "in.normal_impact"
+    quantities = ["impactor_max_displacement_mm", "impactor_rebound_velocity_m_s", "max_contact_force_kN",
+                  "plate_max_displacement_mm"]
+    short = {"impactor_max_displacement_mm": "penetration", "impactor_rebound_velocity_m_s": "rebound",
+             "max_contact_force_kN": "force", "plate_max_displacement_mm": "plate"}
+    reference = {"dx": 0.002, "m": 3, "dt": 2.5e-8}
+    sim_time = 1.5e-4    # every variant simulates 150 us (the contact lasts ~75 us)
+    variants = [("reference", "dx 2 mm, m 3, dt 2.5e-8 s", reference)]
+    variants += [("spacing", f"dx {dx * 1e3:.3g} mm", {"dx": dx, "m": 3, "dt": 1e-7}) for dx in (0.004, 0.0026667, 0.002)]
+    variants += [("horizon", f"m {m}", {"dx": 0.002, "m": m, "dt": 1e-7}) for m in (2, 4)]
+    variants += [("step", f"fixed dt {dt:g} s", {"dx": 0.002, "m": 3, "dt": dt}) for dt in (3e-7, 2e-7, 5e-8)]
+    variants += [("step", f"adapt pd {s} contact {k}", {"dx": 0.002, "m": 3, "dt": 1e-6, "adapt": "yes", "safety": s,
+                                                         "csteps": k})
+                 for s, k in ((0.8, 20), (0.8, 50), (0.5, 50), (0.8, 100))]
+
+    def __init__(self):
+        self.compare = pdem_machine.load_script(self.folder / "compare.py", "normal_impact_compare")
+        published = json.loads((self.folder / "published.json").read_text())
+        self.paper = {q: published["quantities"][q]["values"][1] for q in self.quantities}
+
+    def key(self, params, ranks):
+        return json.dumps({**params, "ranks": ranks}, sort_keys=True)    # the first pages' keys
+
+    def deck_variables(self, params, run_dir):
+        merged = {"pv": "yes", "sc": "yes", **params}
+        if merged.get("adapt") == "yes":
+            merged["tend"] = self.sim_time
+        else:
+            merged["steps"] = int(round(self.sim_time / merged["dt"]))
+        return merged
+
+    def measure(self, run_dir, log):
+        result = self.compare.measure(self.compare.thermo_rows(log))
+        return {q: result[q] for q in self.quantities}
+
+    def errors(self, quantities, reference):
+        return {q: abs(quantities[q] - reference[q]) / abs(reference[q]) for q in self.quantities}
+
+    def intro(self):
+        return ("The paper's normal impact (examples/normal-impact, full deck: partial volumes and surface "
+                f"correction on, {self.sim_time * 1e6:.0f} us simulated). Error = the largest relative error of "
+                "the four Table 1 quantities against the reference run (dx 2 mm, m 3, dt 2.5e-8 s); the last "
+                "columns give each quantity's error against the paper's PD-DEM column instead.")
+
+    def extra_columns(self, r):
+        vs_paper = self.errors(r["quantities"], self.paper)
+        return {f"{self.short[q]} vs paper": f"{100 * vs_paper[q]:.1f}%" for q in self.quantities}
 
 
-def command(params, ranks, log):
-    cmd = [str(LAUNCHER), "-np", str(ranks), "-in", str(CASE_DIR / "in.normal_impact"), "-log", str(log),
-           "-screen", "none"]
-    merged = {"pv": "yes", "sc": "yes", **params}
-    if merged.get("adapt") == "yes":
-        merged["tend"] = SIM_TIME
-    else:
-        merged["steps"] = int(round(SIM_TIME / merged["dt"]))
-    for k, v in merged.items():
+class BrittleCylinder:
+    """Case 3 reduced: damaged volume and cone angle of a glass cylinder hit at 160 m/s."""
+    name = "brittle-cylinder"
+    folder = ROOT / "examples" / "brittle-cylinder"
+    deck = "in.brittle_cylinder"
+    quantities = ["cone_angle_deg", "damaged_volume_mm3", "ring_radius_mm", "depth_mm"]
+    short = {"cone_angle_deg": "cone angle (deg)", "damaged_volume_mm3": "damaged vol. (mm^3)",
+             "ring_radius_mm": "ring radius (mm)", "depth_mm": "depth (mm)"}
+    scene = {"speed": 160, "diam": 0.024, "thick": 0.012, "tmax": 5.5e-6, "tsnap": 1e-6, "pv": "no"}
+    reference = {"dx": 0.0005, "m": 3, "dtmax": 1e-8}
+    variants = [("reference", "dx 0.5 mm, m 3, dtmax 1e-8 s", reference)]
+    variants += [("spacing", f"dx {dx * 1e3:g} mm", {"dx": dx, "m": 3, "dtmax": 2e-8}) for dx in (0.001, 0.00075, 0.0005)]
+    variants += [("horizon", f"m {m}", {"dx": 0.0005, "m": m, "dtmax": 2e-8}) for m in (2, 4)]
+    variants += [("step", f"dtmax {dt:g} s", {"dx": 0.0005, "m": 3, "dtmax": dt}) for dt in (4e-8,)]
+
+    def __init__(self):
+        self.compare = pdem_machine.load_script(self.folder / "compare.py", "brittle_cylinder_compare")
+        self.tool = self.compare.load_tool()
+        self.checks = json.loads((self.folder / "published.json").read_text())["checks"]
+
+    def key(self, params, ranks):
+        return json.dumps({"case": self.name, **params, "ranks": ranks}, sort_keys=True)
+
+    def deck_variables(self, params, run_dir):
+        return {**self.scene, **params, "outdir": run_dir}
+
+    def measure(self, run_dir, log):
+        p = self.compare.run_parameters(log)
+        h5, step, _ = self.compare.pick_snapshot(Path(run_dir), p, None, False, self.checks["measure_factor"])
+        _, time_s, x0, dmg = self.tool.read_snapshot(h5, step)
+        res = self.tool.measure(x0, dmg, threshold=self.checks["cone_threshold"], centre=(0.0, 0.0),
+                                surface=p["ztop"], spacing=p["dx"], seed_radius=p["R"])
+        cone = res["cone"]
+        return {"cone_angle_deg": cone["angle_to_surface_deg"] if cone and cone["flaring"] else None,
+                "damaged_volume_mm3": res["damaged_volume"] * 1e9,
+                "ring_radius_mm": res["ring_radius"] * 1e3 if res.get("ring_radius") else None,
+                "depth_mm": res.get("depth", 0.0) * 1e3, "time_us": time_s * 1e6}
+
+    def errors(self, quantities, reference):
+        out = {}
+        for q in ("cone_angle_deg", "damaged_volume_mm3"):
+            a, b = quantities.get(q), reference.get(q)
+            out[q] = 1.0 if a is None or not b else abs(a - b) / abs(b)
+        return out
+
+    def intro(self):
+        return ("The paper's brittle cylinder, reduced as in the test suite (examples/brittle-cylinder: 24 x 12 mm, "
+                "160 m/s, partial volumes off, alpha 0.25), measured by tools/pdem_cone_crack.py on the last "
+                "snapshot before 0.8 of the wave-reflection time. Error = the larger of the damaged volume's "
+                "(damage > 0.5) relative error and the cone angle's relative error against the reference run "
+                "(dx 0.5 mm, m 3, dtmax 1e-8 s); no cone counts 100%. The deck's time step is adaptive "
+                "(fix pdem/adapt) up to dtmax; the step knob varies dtmax.")
+
+    def extra_columns(self, r):
+        q = r["quantities"]
+        fmt = lambda v, f: "no cone" if v is None else format(v, f)    # noqa: E731
+        return {"t (us)": f"{q['time_us']:.2f}", "cone angle (deg)": fmt(q["cone_angle_deg"], ".1f"),
+                "damaged vol. (mm^3)": f"{q['damaged_volume_mm3']:.1f}", "ring radius (mm)": fmt(q["ring_radius_mm"], ".2f"),
+                "depth (mm)": f"{q['depth_mm']:.1f}"}
+
+
+CASES = {c.name: c for c in (NormalImpact, BrittleCylinder)}
+
+
+def command(case, params, ranks, run_dir, log):
+    cmd = [str(LAUNCHER), "-np", str(ranks), "-in", str(case.folder / case.deck), "-log", str(log), "-screen", "none"]
+    for k, v in case.deck_variables(params, run_dir).items():
         cmd += ["-var", k, str(v)]
     return cmd
 
 
 def display_command(cmd):
-    """The command as a user types it from the repository root (no temporary log path)."""
+    """The command as a user types it from the repository root (no temporary paths)."""
     shown, skip = [], False
     for c in cmd:
         if skip:
@@ -77,41 +179,35 @@ def display_command(cmd):
         if c in ("-log", "-screen"):
             skip = True
             continue
+        if c.startswith(tempfile.gettempdir()):
+            c = "OUT"
         shown.append(os.path.relpath(c, ROOT) if c.startswith(str(ROOT)) else c)
     return " ".join(shown)
 
 
-def key_of(params, ranks):
-    return json.dumps({**params, "ranks": ranks}, sort_keys=True)
-
-
-def run_variant(params, ranks, compare):
+def run_variant(case, params, ranks):
     with tempfile.TemporaryDirectory() as tmp:
         log = Path(tmp) / "log.lammps"
-        cmd = command(params, ranks, log)
+        cmd = command(case, params, ranks, tmp, log)
         start = time.monotonic()
         out = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.monotonic() - start
         if out.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{out.stdout[-1500:]}{out.stderr[-1500:]}")
         text = log.read_text()
-        result = compare.measure(compare.thermo_rows(log))
-    loop = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+        quantities = case.measure(tmp, log)
+    loop = LOOP.findall(text)
     bonds = re.search(r"built (\d+) bonds", text)
-    memory = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes", text)
+    memory = MEMORY.findall(text)
     return {
         "params": params, "ranks": ranks, "wall_s": wall,
         "loop_s": sum(float(l[0]) for l in loop), "steps": sum(int(l[2]) for l in loop),
         "particles": int(loop[-1][3]) if loop else None, "bonds": int(bonds.group(1)) if bonds else None,
         # LAMMPS's own estimate of the largest rank's memory, times the ranks: an upper bound.
         "memory_mb": max(float(m) for m in memory) * ranks if memory else None,
-        "quantities": {q: result[q] for q in QUANTITIES},
+        "quantities": quantities,
         "command": display_command(cmd),
     }
-
-
-def relative_errors(quantities, reference):
-    return {q: abs(quantities[q] - reference[q]) / abs(reference[q]) for q in QUANTITIES}
 
 
 def pareto(points):
@@ -123,7 +219,7 @@ def pareto(points):
     return front
 
 
-def plot(rows, out_png_prefix):
+def plot(case, rows, out_png_prefix):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -141,8 +237,8 @@ def plot(rows, out_png_prefix):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(label)
-        ax.set_ylabel("largest relative error vs reference run")
-        ax.set_title("normal impact: accuracy against cost (o spacing, s horizon, ^ step)")
+        ax.set_ylabel("relative error vs reference run")
+        ax.set_title(f"{case.name}: accuracy against cost (o spacing, s horizon, ^ step)")
         ax.legend(fontsize=7)
         fig.tight_layout()
         png = Path(f"{out_png_prefix}-{name}.png")
@@ -152,31 +248,16 @@ def plot(rows, out_png_prefix):
     return pngs
 
 
-
-
-def write_page(doc, rows, published, pngs, ranks):
-    paper = {q: published["quantities"][q]["values"][1] for q in QUANTITIES}
-    lines = [
-        "# What accuracy costs in time",
-        "",
-        f"Written by `tools/accuracy_cost.py` on {datetime.date.today()} ({pdem_machine.describe()}; {ranks} MPI ranks; "
-        "shared machine, so wall times carry noise of tens of per cent).",
-        "",
-        "The case is the paper's normal impact (examples/normal-impact, full deck: partial volumes and "
-        f"surface correction on, {SIM_TIME * 1e6:.0f} us simulated). Error = the largest relative error of "
-        "the four Table 1 quantities against the reference run (dx 2 mm, m 3, dt 2.5e-8 s); the last "
-        "columns give each quantity's error against the paper's PD-DEM column instead. Choose the cheapest "
-        "row whose error meets your tolerance; the Pareto front (plots) lists the rows nothing beats.",
-        "",
-        "| knob | setting | particles | bonds | steps | wall (s) | memory (MB) | error vs ref | "
-        + " | ".join(f"{SHORT[q]} vs paper" for q in QUANTITIES) + " |",
-        "|---|---|---|---|---|---|---|---|" + "---|" * len(QUANTITIES),
-    ]
+def section(case, rows, pngs):
+    extra = list(case.extra_columns(rows[0]).keys())
+    lines = [f"## {case.name}", "", case.intro(), "",
+             "| knob | setting | particles | bonds | steps | wall (s) | memory (MB) | error vs ref | " + " | ".join(extra) + " |",
+             "|---|---|---|---|---|---|---|---|" + "---|" * len(extra)]
     for r in rows:
-        vs_paper = relative_errors(r["quantities"], paper)
+        cols = case.extra_columns(r)
         lines.append(f"| {r['knob']} | {r['label']} | {r['particles']} | {r['bonds']} | {r['steps']} | "
                      f"{r['wall_s']:.1f} | {r['memory_mb']:.0f} | {100 * r['error_vs_reference']:.2f}% | "
-                     + " | ".join(f"{100 * vs_paper[q]:+.1f}%".replace("+", "") for q in QUANTITIES) + " |")
+                     + " | ".join(cols[c] for c in extra) + " |")
     lines += ["", "Cheapest setting (by wall time) within a tolerance of the reference run:", ""]
     for tol in (1e-3, 1e-2, 5e-2, 1e-1):
         within = [r for r in rows if r["error_vs_reference"] <= tol]
@@ -184,16 +265,16 @@ def write_page(doc, rows, published, pngs, ranks):
         lines.append(f"- {100 * tol:g}%: " + (f"{best['knob']} {best['label']} ({best['wall_s']:.1f} s, error "
                                               f"{100 * best['error_vs_reference']:.2f}%)" if best else "none"))
     lines += ["", "Plots: " + ", ".join(f"[{p.name}]({p.name})" for p in pngs), "",
-              "![error against wall time](" + pngs[0].name + ")", "",
-              "Commands (each row):", ""]
+              f"![{case.name}: error against wall time](" + pngs[0].name + ")", "", "Commands (each row):", ""]
     lines += [f"    {r['command']}" for r in rows]
-    lines += ["", "Reproduce the page: `tools/accuracy_cost.py` (resumes from accuracy-cost.json; `--fresh` reruns).", ""]
-    doc.write_text("\n".join(lines))
+    return lines + [""]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ranks", type=int, default=2)
+    ap.add_argument("--case", default=",".join(CASES), help="comma-separated cases to run (the page shows every "
+                    "case in the cache)")
     ap.add_argument("--only", help="comma-separated knobs to run (spacing, horizon, step); the reference always runs")
     ap.add_argument("--fresh", action="store_true", help="discard cached results")
     ap.add_argument("--doc", default=str(ROOT / "doc" / "accuracy-cost.md"))
@@ -202,36 +283,53 @@ def main():
     doc = Path(args.doc)
     cache_file = Path(args.cache) if args.cache else doc.with_suffix(".json")
     cache = {} if args.fresh or not cache_file.exists() else json.loads(cache_file.read_text())
-    compare = load_compare()
-    published = json.loads((CASE_DIR / "published.json").read_text())
     wanted = set(args.only.split(",")) | {"reference"} if args.only else None
-    todo = [v for v in VARIANTS if wanted is None or v[0] in wanted]
+    instances = {name: cls() for name, cls in CASES.items()}    # all: the page shows every cached case
+    cases = [instances[name] for name in args.case.split(",")]
+    todo = [(case, v) for case in cases for v in case.variants if wanted is None or v[0] in wanted]
 
     done_times, started = [], time.monotonic()
-    for n, (knob, label, params) in enumerate(todo, 1):
-        key = key_of(params, args.ranks)
+    for n, (case, (knob, label, params)) in enumerate(todo, 1):
+        key = case.key(params, args.ranks)
+        tag = f"[{n}/{len(todo)}] {case.name:16} {knob:9} {label:28}"
         if key in cache:
-            print(f"[{n}/{len(todo)}] {knob:9} {label:28} cached ({cache[key]['wall_s']:.1f} s)", flush=True)
+            print(f"{tag} cached ({cache[key]['wall_s']:.1f} s)", flush=True)
             continue
         remaining = len(todo) - n + 1
         eta = f", ETA {remaining * sum(done_times) / len(done_times):.0f} s" if done_times else ""
-        print(f"[{n}/{len(todo)}] {knob:9} {label:28} running{eta}", flush=True)
-        result = run_variant(params, args.ranks, compare)
+        print(f"{tag} running{eta}", flush=True)
+        result = run_variant(case, params, args.ranks)
         done_times.append(result["wall_s"])
         cache[key] = result
         cache_file.write_text(json.dumps(cache, indent=1))
-        print(f"        done in {result['wall_s']:.1f} s: " +
-              ", ".join(f"{SHORT[q]} {result['quantities'][q]:.5g}" for q in QUANTITIES), flush=True)
+        print(f"        done in {result['wall_s']:.1f} s: " + ", ".join(
+            f"{case.short.get(q, q)} {v:.5g}" if isinstance(v, float) else f"{q} {v}"
+            for q, v in result["quantities"].items()), flush=True)
 
-    reference = cache[key_of(REFERENCE, args.ranks)]["quantities"]
-    rows = []
-    for knob, label, params in todo:
-        r = dict(cache[key_of(params, args.ranks)], knob=knob, label=label)
-        r["error_vs_reference"] = max(relative_errors(r["quantities"], reference).values())
-        rows.append(r)
-    pngs = plot(rows, doc.with_suffix(""))
-    write_page(doc, rows, published, pngs, args.ranks)
-    print(f"wrote {doc} and {', '.join(str(p) for p in pngs)} ({time.monotonic() - started:.0f} s)")
+    lines = ["# What accuracy costs in time", "",
+             f"Written by `tools/accuracy_cost.py` on {datetime.date.today()} ({pdem_machine.describe()}; {args.ranks} "
+             "MPI ranks; shared machine, so wall times carry noise of tens of per cent). Choose the cheapest row "
+             "whose error meets your tolerance; the Pareto front (plots) lists the rows nothing beats.", ""]
+    pngs_all = []
+    for case in instances.values():
+        if case.key(case.reference, args.ranks) not in cache:
+            continue    # a case never run: no section
+        reference = cache[case.key(case.reference, args.ranks)]["quantities"]
+        rows = []
+        for knob, label, params in case.variants:
+            key = case.key(params, args.ranks)
+            if key not in cache:
+                continue
+            r = dict(cache[key], knob=knob, label=label)
+            r["error_vs_reference"] = max(case.errors(r["quantities"], reference).values())
+            rows.append(r)
+        prefix = doc.with_suffix("") if case.name == "normal-impact" else Path(f"{doc.with_suffix('')}-{case.name}")
+        pngs = plot(case, rows, prefix)
+        pngs_all += pngs
+        lines += section(case, rows, pngs)
+    lines += ["Reproduce the page: `tools/accuracy_cost.py` (resumes from accuracy-cost.json; `--fresh` reruns).", ""]
+    doc.write_text("\n".join(lines))
+    print(f"wrote {doc} and {', '.join(str(p) for p in pngs_all)} ({time.monotonic() - started:.0f} s)")
 
 
 if __name__ == "__main__":

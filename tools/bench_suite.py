@@ -151,24 +151,26 @@ def main():
         bench = load_bench_pmb()
         say("## 1. pdem/pmb against stock peri/pmb (59,073-point cylinder, `tools/bench_pmb.py` scenes)")
         say("")
-        say("| ranks | style | s/step | bond updates/s | bytes/bond | stock / ours |")
-        say("|---|---|---|---|---|---|")
-        for ranks in (1, 2):
-            stock = bench.run("in.stock_peri_cylinder", max(10, int(30 * scale)), ranks)
-            ours = bench.run("in.pdem_pmb_cylinder", max(40, int(200 * scale)), ranks, ["-var", "pv", "no"])
-            cylinder[ranks] = ours
+        say("| ranks | indenter | style | s/step | bond updates/s | bytes/bond | stock / ours |")
+        say("|---|---|---|---|---|---|---|")
+        for ranks, still in ((1, "no"), (2, "no"), (1, "yes")):
+            flags = ["-var", "still", still]
+            stock = bench.run("in.stock_peri_cylinder", max(10, int(30 * scale)), ranks, flags)
+            ours = bench.run("in.pdem_pmb_cylinder", max(40, int(200 * scale)), ranks, ["-var", "pv", "no"] + flags)
+            if still == "no":
+                cylinder[ranks] = ours
             nb = ours["bonds"]
-            say(f"| {ranks} | peri/pmb (stock) | {stock['step_s']:.4f} | {nb / stock['step_s']:.3e} | - | 1 |")
-            say(f"| {ranks} | pdem/pmb | {ours['step_s']:.4f} | {nb / ours['step_s']:.3e} | "
+            how = "held still" if still == "yes" else "moving"
+            say(f"| {ranks} | {how} | peri/pmb (stock) | {stock['step_s']:.4f} | {nb / stock['step_s']:.3e} | - | 1 |")
+            say(f"| {ranks} | {how} | pdem/pmb | {ours['step_s']:.4f} | {nb / ours['step_s']:.3e} | "
                 f"{ours['bytes_per_bond']:.1f} | {stock['step_s'] / ours['step_s']:.1f} |")
         say("")
-        say("Bond updates count each bond once per step. The 20x target of issue #3 is not yet met.")
-        say("")
-        say("## 3. Strong scaling, 1 -> 2 ranks (the cylinder above)")
-        say("")
-        eff = cylinder[1]["step_s"] / (2 * cylinder[2]["step_s"])
-        say(f"pdem/pmb: {cylinder[1]['step_s']:.4f} s/step on 1 rank, {cylinder[2]['step_s']:.4f} on 2: "
-            f"speed-up {cylinder[1]['step_s'] / cylinder[2]['step_s']:.2f}, efficiency {100 * eff:.0f}%.")
+        say("Bond updates count each bond once per step. The issue's scene moves the indenter through an "
+            "equal-style variable; fix indent then has LAMMPS ask every pair style for energy and virial "
+            "on every step (it schedules the next step for the variable's computes), so both styles tally "
+            "energy every step. 'Held still' is the same cylinder with the indenter fixed above the surface "
+            "(no variable): energy is asked for on thermo steps only, and the step is the force-only "
+            "kernel. The 20x target of issue #3 is not met.")
         say("")
 
     if 2 not in skip:
@@ -185,31 +187,49 @@ def main():
             "families, so small cubes are slightly cheaper per point).")
         say("")
 
+    if 1 not in skip:
+        say("## 3. Strong scaling, 1 -> 2 ranks (the moving-indenter cylinder of section 1)")
+        say("")
+        eff = cylinder[1]["step_s"] / (2 * cylinder[2]["step_s"])
+        say(f"pdem/pmb: {cylinder[1]['step_s']:.4f} s/step on 1 rank, {cylinder[2]['step_s']:.4f} on 2: "
+            f"speed-up {cylinder[1]['step_s'] / cylinder[2]['step_s']:.2f}, efficiency {100 * eff:.0f}%.")
+        say("")
+
     if 4 not in skip:
         steps = max(100, int(500 * scale))
+        rounds = 3 if args.quick else 5
         say(f"## 4. Pay only for what you use (brittle block impact, {steps} steps, 1 rank)")
         say("")
-        bare = [run_deck(impact(steps))["step_s"] for _ in range(3)]
-        base, noise = statistics.median(bare), (max(bare) - min(bare)) / statistics.median(bare)
-        say(f"Bare scene (elastic frictionless Hertz contact, brittle PMB): {base:.4e} s/step, median of 3 "
-            f"runs; spread of those runs {100 * noise:.1f}% (the noise floor).")
-        say("")
-        say("Each figure below is the median of 3 runs as well.")
+        # Every variant once per round, rounds one after the other: a drift of the machine's speed
+        # during the section then shifts all variants alike instead of the ones measured last.
+        variants = {"bare": impact(steps)}
+        for name, on, off in EFFECTS:
+            variants[name + " on"] = impact(steps, **on)
+            if off:
+                variants[name + " off"] = impact(steps, **off)
+        times = {key: [] for key in variants}
+        for r in range(rounds):
+            for key, deck in variants.items():
+                times[key].append(run_deck(deck)["step_s"])
+            print(f"  round {r + 1}/{rounds} done", file=sys.stderr, flush=True)
+        med = {key: statistics.median(t) for key, t in times.items()}
+        base = med["bare"]
+        noise = (max(times["bare"]) - min(times["bare"])) / base
+        say(f"Bare scene (elastic frictionless Hertz contact, brittle PMB): {base:.4e} s/step, median of "
+            f"{rounds} runs; spread of those runs {100 * noise:.1f}% (the noise floor). Every variant ran "
+            f"once per round, {rounds} rounds, interleaved; each figure is the median of its {rounds} runs.")
         say("")
         say("| effect | on: s/step | cost on | named but off: s/step | cost off |")
         say("|---|---|---|---|---|")
-        def median_of_3(deck):
-            return statistics.median(run_deck(deck)["step_s"] for _ in range(3))
-
         for name, on, off in EFFECTS:
-            t_on = median_of_3(impact(steps, **on))
-            t_off = median_of_3(impact(steps, **off)) if off else None
-            off_text = f"{t_off:.4e} | {100 * (t_off / base - 1):+.1f}%" if off else "- | -"
+            t_on = med[name + " on"]
+            off_text = f"{med[name + ' off']:.4e} | {100 * (med[name + ' off'] / base - 1):+.1f}%" if off else "- | -"
             say(f"| {name} | {t_on:.4e} | {100 * (t_on / base - 1):+.1f}% | {off_text} |")
         say("")
-        say("An effect the deck does not ask for is not compiled into the step: the contact style picks one of "
-            "16 kernels by the effects given (a zero friction or restitution 1 selects the bare kernel), "
-            "pdem/pmb one of 2 by plasticity; output and adaptive dt are separate fixes.")
+        say("Rolling resistance needs friction: its cost includes friction's. An effect the deck does not ask "
+            "for is not compiled into the step: the contact style picks one of 16 kernels by the effects "
+            "given (a zero friction or restitution 1 selects the bare kernel), pdem/pmb one of 4 by "
+            "plasticity and alpha; output and adaptive dt are separate fixes.")
         say("")
 
     if 5 not in skip:

@@ -23,6 +23,7 @@ every 0 every
 dspread 1 dspread
 diam 0.0008 spacing
 patch 0.05 patch
+lofted -0.001 lofted
 CASES
 rm -rf "$out"
 exit $status

@@ -69,6 +69,32 @@ thermo_style custom step pe
                      r0, V, rho * V, delta, E, rho, coeff_extra);
 }
 
+// Share of point i's family (reference positions x0, horizon delta, equal volumes, no partial
+// volumes) whose partner j satisfies lost(j): what its damage must be when those bonds are gone.
+template <class Lost> double family_share(const std::vector<double> &x0, int i, double delta, Lost lost)
+{
+  int family = 0, gone = 0;
+  const int N = static_cast<int>(x0.size() / 3);
+  for (int j = 0; j < N; j++) {
+    if (j == i) continue;
+    double r2 = 0.0;
+    for (int d = 0; d < 3; d++) r2 += std::pow(x0[3 * j + d] - x0[3 * i + d], 2);
+    if (std::sqrt(r2) > delta) continue;
+    family++;
+    gone += lost(j) ? 1 : 0;
+  }
+  EXPECT_GT(family, 0) << "atom " << i + 1;
+  return family ? double(gone) / family : 0.0;
+}
+
+// The 6 x 6 x 6-cell brittle block of the damage tests, horizon 2.0001 dx, damage computed.
+std::string damage_block(double dx)
+{
+  return block(dx, 6, 6, 6, fmt::format("pdem/pmb {} partial_volume no", 2.0001 * dx),
+               fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)) +
+      "compute dmg all pdem/damage/atom\n";
+}
+
 double total(const std::vector<double> &v, int col, int ncol)
 {
   double s = 0.0;
@@ -191,11 +217,8 @@ TEST(PairPMB, BondBreaksOnlyAboveCriticalStretchAndNeverHeals)
 TEST(PairPMB, DamageIsTheBrokenShareOfTheFamily)
 {
   const double dx = 0.001, delta = 2.0001 * dx;
-  const int n = 6;
   LammpsSession lmp;
-  lmp.run(block(dx, n, n, n, fmt::format("pdem/pmb {} partial_volume no", delta),
-                fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)));
-  lmp.run("compute dmg all pdem/damage/atom\nrun 0");
+  lmp.run(damage_block(dx) + "run 0");
   const auto x0 = lmp.gather("x", 3);
   const double cut = 2.5 * dx;    // between lattice planes z = 2 dx and z = 3 dx
   lmp.run(fmt::format("region top block INF INF INF INF {} INF units box\ngroup top region top\n"
@@ -203,18 +226,9 @@ TEST(PairPMB, DamageIsTheBrokenShareOfTheFamily)
   const auto damage = lmp.gather("c_dmg", 1);
   const int N = lmp.natoms();
   for (int i = 0; i < N; i++) {
-    int family = 0, crossing = 0;
-    for (int j = 0; j < N; j++) {
-      if (j == i) continue;
-      double r2 = 0.0;
-      for (int d = 0; d < 3; d++) r2 += std::pow(x0[3 * j + d] - x0[3 * i + d], 2);
-      if (std::sqrt(r2) > delta) continue;
-      family++;
-      crossing += (x0[3 * i + 2] < cut) != (x0[3 * j + 2] < cut);
-    }
-    ASSERT_GT(family, 0);
+    const double crossing = family_share(x0, i, delta, [&](int j) { return (x0[3 * i + 2] < cut) != (x0[3 * j + 2] < cut); });
     // Equal volumes, no partial volumes: the broken volume share is a count ratio (round-off only).
-    EXPECT_NEAR(damage[i], double(crossing) / family, 1e-12) << "atom " << i + 1;
+    EXPECT_NEAR(damage[i], crossing, 1e-12) << "atom " << i + 1;
   }
 }
 
@@ -663,23 +677,6 @@ std::map<long, double> damage_by_id(LammpsSession &lmp, const std::string &file)
   return out;
 }
 
-// Expected damage after deleting `gone` (1-based IDs): the deleted share of each initial family,
-// counted from the initial positions x0 (equal volumes, partial_volume no: a count ratio).
-double deleted_share(const std::vector<double> &x0, int i, const std::set<long> &gone, double delta)
-{
-  int family = 0, lost = 0;
-  const int N = static_cast<int>(x0.size() / 3);
-  for (int j = 0; j < N; j++) {
-    if (j == i) continue;
-    double r2 = 0.0;
-    for (int d = 0; d < 3; d++) r2 += std::pow(x0[3 * j + d] - x0[3 * i + d], 2);
-    if (std::sqrt(r2) > delta) continue;
-    family++;
-    lost += gone.count(j + 1) ? 1 : 0;
-  }
-  return family ? double(lost) / family : 0.0;
-}
-
 }    // namespace
 
 // Deleting PD points ends their bonds (they were refused before: a deck could not evaporate
@@ -690,11 +687,8 @@ double deleted_share(const std::vector<double> &x0, int i, const std::set<long> 
 TEST(PairPMB, DeletedPointsEndTheirBonds)
 {
   const double dx = 0.001, delta = 2.0001 * dx;
-  const int n = 6;
   LammpsSession lmp;
-  lmp.run(block(dx, n, n, n, fmt::format("pdem/pmb {} partial_volume no", delta),
-                fmt::format("pair_coeff 1 1 E {} rho {} s0 1e-3", E, rho)));
-  lmp.run("compute dmg all pdem/damage/atom\nfix nve all nve\ntimestep 1e-8\nrun 0");
+  lmp.run(damage_block(dx) + "fix nve all nve\ntimestep 1e-8\nrun 0");
   const auto x0 = lmp.gather("x", 3);
   const int N = lmp.natoms();
 
@@ -707,7 +701,8 @@ TEST(PairPMB, DeletedPointsEndTheirBonds)
   ASSERT_EQ(lmp.natoms(), N - static_cast<int>(gone.size()));
   auto damage = damage_by_id(lmp, scratch_path("after_delete.dump"));
   for (const auto &[id, d] : damage)
-    EXPECT_NEAR(d, deleted_share(x0, static_cast<int>(id - 1), gone, delta), 1e-12) << "atom " << id;
+    EXPECT_NEAR(d, family_share(x0, static_cast<int>(id - 1), delta, [&](int j) { return gone.count(j + 1) > 0; }), 1e-12)
+        << "atom " << id;
 
   // During a run: fix evaporate removes every point of the next layer (3.5 dx < z < 4.5 dx), a
   // few per step, while the body vibrates from a small random velocity.
@@ -722,7 +717,8 @@ TEST(PairPMB, DeletedPointsEndTheirBonds)
   ASSERT_EQ(lmp.natoms(), N - static_cast<int>(gone.size()));
   damage = damage_by_id(lmp, scratch_path("after_evaporate.dump"));
   for (const auto &[id, d] : damage)
-    EXPECT_NEAR(d, deleted_share(x0, static_cast<int>(id - 1), gone, delta), 1e-12) << "atom " << id;
+    EXPECT_NEAR(d, family_share(x0, static_cast<int>(id - 1), delta, [&](int j) { return gone.count(j + 1) > 0; }), 1e-12)
+        << "atom " << id;
   EXPECT_TRUE(std::isfinite(lmp.thermo("pe")) && std::isfinite(lmp.thermo("ke")) && lmp.thermo("ke") > 0.0);
 }
 
