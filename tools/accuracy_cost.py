@@ -12,7 +12,7 @@ penetration, rebound speed, peak force, plate deflection) against the reference 
 dx = 2 mm, m = 3, dt = 2.5e-8 s) and, separately, against the paper's PD-DEM column.
 
 Case brittle-cylinder (the paper's case 3 reduced as in the test suite: a 24 x 12 mm glass cylinder
-hit at 160 m/s, measured at 0.8 of the wave-reflection time, examples/brittle-cylinder):
+hit at 160 m/s, measured at t = 5 us, before the reflected waves return, examples/brittle-cylinder):
   spacing   dx = 1, 0.75, 0.5 mm (0.5 mm is the paper's)
   horizon   m = 2, 3, 4 at dx = 0.5 mm
   step      the largest step of its adaptive time step, dtmax = 1e-8 (the paper's), 2e-8, 4e-8 s
@@ -106,7 +106,9 @@ class BrittleCylinder:
     quantities = ["cone_angle_deg", "damaged_volume_mm3", "ring_radius_mm", "depth_mm"]
     short = {"cone_angle_deg": "cone angle (deg)", "damaged_volume_mm3": "damaged vol. (mm^3)",
              "ring_radius_mm": "ring radius (mm)", "depth_mm": "depth (mm)"}
-    scene = {"speed": 160, "diam": 0.024, "thick": 0.012, "tmax": 5.5e-6, "tsnap": 1e-6, "pv": "no"}
+    # Measured on the last state at tmax = 5 us, just before 0.8 of the wave-reflection time (5.5 us):
+    # the same time in every variant (the deck stops within one step of tmax), whatever its step.
+    scene = {"speed": 160, "diam": 0.024, "thick": 0.012, "tmax": 5.0e-6, "tsnap": 1e-6, "pv": "no"}
     reference = {"dx": 0.0005, "m": 3, "dtmax": 1e-8}
     variants = [("reference", "dx 0.5 mm, m 3, dtmax 1e-8 s", reference)]
     variants += [("spacing", f"dx {dx * 1e3:g} mm", {"dx": dx, "m": 3, "dtmax": 2e-8}) for dx in (0.001, 0.00075, 0.0005)]
@@ -119,14 +121,14 @@ class BrittleCylinder:
         self.checks = json.loads((self.folder / "published.json").read_text())["checks"]
 
     def key(self, params, ranks):
-        return json.dumps({"case": self.name, **params, "ranks": ranks}, sort_keys=True)
+        return json.dumps({"case": self.name, **self.scene, **params, "ranks": ranks}, sort_keys=True)
 
     def deck_variables(self, params, run_dir):
         return {**self.scene, **params, "outdir": run_dir}
 
     def measure(self, run_dir, log):
         p = self.compare.run_parameters(log)
-        h5, step, _ = self.compare.pick_snapshot(Path(run_dir), p, None, False, self.checks["measure_factor"])
+        h5, step, _ = self.compare.pick_snapshot(Path(run_dir), p, None, True, self.checks["measure_factor"])
         _, time_s, x0, dmg = self.tool.read_snapshot(h5, step)
         res = self.tool.measure(x0, dmg, threshold=self.checks["cone_threshold"], centre=(0.0, 0.0),
                                 surface=p["ztop"], spacing=p["dx"], seed_radius=p["R"])
@@ -145,8 +147,9 @@ class BrittleCylinder:
 
     def intro(self):
         return ("The paper's brittle cylinder, reduced as in the test suite (examples/brittle-cylinder: 24 x 12 mm, "
-                "160 m/s, partial volumes off, alpha 0.25), measured by tools/pdem_cone_crack.py on the last "
-                "snapshot before 0.8 of the wave-reflection time. Error = the larger of the damaged volume's "
+                "160 m/s, partial volumes off, alpha 0.25), measured by tools/pdem_cone_crack.py on the state at "
+                "t = 5 us (every variant stops within one step of it), just before 0.8 of the wave-reflection "
+                "time. Error = the larger of the damaged volume's "
                 "(damage > 0.5) relative error and the cone angle's relative error against the reference run "
                 "(dx 0.5 mm, m 3, dtmax 1e-8 s); no cone counts 100%. The deck's time step is adaptive "
                 "(fix pdem/adapt) up to dtmax; the step knob varies dtmax.")
