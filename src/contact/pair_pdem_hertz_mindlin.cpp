@@ -341,11 +341,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
         continue;
       }
       if (g.D > extreme_overlap * std::min(radius[i], radius[j]) && !overlap_warned) warn_overlap(i, j, g.D);
-      // PD points joined by an intact bond interact through the bond, not by contact.
-      if (bonds && bonds->built && i < atom->nlocal && bonds->npartner[i] > 0) {
-        const int p = bonds->find_partner(i, tag[j]);
-        if (p >= 0 && !bonds->broken[i][p]) continue;
-      }
+      if (joined_by_intact_bond(i, j)) continue;
       const int jtype = type[j];
       const laws::ContactPair cp(e_star[itype][jtype], g_star[itype][jtype],
                                  laws::effective_radius(radius[i], radius[j]),
@@ -461,6 +457,14 @@ void PairHertzMindlin::compute(int eflag, int vflag)
   (this->*kernels[which])(ev && eflag_either, ev && vflag_either);
 }
 
+// PD points joined by an intact bond interact through the bond, not by contact (i local).
+bool PairHertzMindlin::joined_by_intact_bond(int i, int j) const
+{
+  if (!bonds || !bonds->built || i >= atom->nlocal || bonds->npartner[i] == 0) return false;
+  const int p = bonds->find_partner(i, atom->tag[j]);
+  return p >= 0 && !bonds->broken[i][p];
+}
+
 double PairHertzMindlin::contact_time_step(double steps)
 {
   constexpr double pi = 3.14159265358979323846;
@@ -481,16 +485,19 @@ double PairHertzMindlin::contact_time_step(double steps)
         const double m_star = laws::effective_mass(rmass[i], rmass[j]);
         const double R_star = laws::effective_radius(radius[i], radius[j]);
         const double E_star = e_star[type[i]][type[j]];
+        double limit = HUGE_VAL;
         if (gap < 0.0) {
           const double K_n = 2.0 * E_star * std::sqrt(R_star * -gap);
-          local = std::min(local, pi * std::sqrt(m_star / K_n) / steps);
+          limit = pi * std::sqrt(m_star / K_n) / steps;
         } else {
           const double closing = -((v[i][0] - v[j][0]) * d[0] + (v[i][1] - v[j][1]) * d[1] +
                                    (v[i][2] - v[j][2]) * d[2]) / dist;
           if (closing <= 0.0) continue;
-          const double D_max = laws::hertz_max_overlap(m_star, E_star, R_star, closing);
-          local = std::min(local, (gap + D_max / steps) / closing);
+          // Time to close the gap plus 1/steps of the Hertz overlap: (gap + D_max/steps)/closing.
+          limit = gap / closing + laws::hertz_max_overlap_per_speed(m_star, E_star, R_star, closing) / steps;
         }
+        // Bonded PD points never touch (see eval); the family lookup only for a pair that would limit.
+        if (limit < local && !joined_by_intact_bond(i, j)) local = limit;
       }
     }
   }

@@ -74,6 +74,7 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   void allocate();
   void derive_pair(int i, int j);
   bool touches_any(int type) const;    // some pair with this type is set explicitly
+  bool joined_by_intact_bond(int i, int j) const;    // PD points with an intact bond (i local)
   template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void eval(int eflag, int vflag);
 };
 

@@ -128,6 +128,14 @@ inline double hertz_max_overlap(double m_star, double E_star, double R_star, dou
   return std::pow(15.0 * m_star * v * v / (16.0 * E_star * std::sqrt(R_star)), 0.4);
 }
 
+// D_max / v = (15 m*/(16 E* sqrt R*))^(2/5) v^(-1/5), written so that it cannot underflow: the
+// quotient of the formula above is 0/v = 0 once v^2 underflows (v below ~1e-154, as ahead of a
+// stress-wave front), where the true value grows without bound as v -> 0.
+inline double hertz_max_overlap_per_speed(double m_star, double E_star, double R_star, double v)
+{
+  return std::pow(15.0 * m_star / (16.0 * E_star * std::sqrt(R_star)), 0.4) * std::pow(v, -0.2);
+}
+
 inline double hertz_max_force(double E_star, double R_star, double D_max)
 {
   return 4.0 / 3.0 * E_star * std::sqrt(R_star) * D_max * std::sqrt(D_max);
@@ -138,7 +146,7 @@ inline double hertz_max_force(double E_star, double R_star, double D_max)
 // Useful for the time-step limit dt <= t_c / N (physics.md §4).
 inline double hertz_contact_time(double m_star, double E_star, double R_star, double v)
 {
-  return 2.9432751843247 * hertz_max_overlap(m_star, E_star, R_star, v) / v;
+  return 2.9432751843247 * hertz_max_overlap_per_speed(m_star, E_star, R_star, v);
 }
 
 // ---- pair constants, derived once ----------------------------------------------------------

@@ -216,7 +216,18 @@ TEST(HertzNormal, ElasticImpactMatchesHertzTheory)
     EXPECT_LT(rel_err(hertz_max_overlap(ms, Es, Rs, c.v), D_max), 1e-13);
     EXPECT_LT(rel_err(hertz_max_force(Es, Rs, D_max), F_max), 1e-13);
     EXPECT_LT(rel_err(hertz_contact_time(ms, Es, Rs, c.v), t_c), 1e-5);
+    EXPECT_LT(rel_err(hertz_max_overlap_per_speed(ms, Es, Rs, c.v), D_max / c.v), 1e-13);
   }
+}
+
+// D_max / v for a speed whose square underflows (1e-170): the quotient form gives 0, the true value
+// (15 m*/(16 E* sqrt R*))^(2/5) v^(-1/5) is large; the helper must give the latter to round-off.
+TEST(HertzImpact, MaxOverlapPerSpeedDoesNotUnderflow)
+{
+  const double ms = 1e-6, Es = 1e10, Rs = 5e-4, v = 1e-170;
+  const double expected = std::pow(15.0 * ms / (16.0 * Es * std::sqrt(Rs)), 0.4) * std::pow(10.0, 34.0);
+  EXPECT_EQ(hertz_max_overlap(ms, Es, Rs, v) / v, 0.0);    // the underflow this guards against
+  EXPECT_LT(std::fabs(hertz_max_overlap_per_speed(ms, Es, Rs, v) / expected - 1.0), 1e-12);
 }
 
 // ==========================================================================================

@@ -235,3 +235,45 @@ TEST(FixAdapt, AdaptiveStepMatchesASmallStepReferenceWithFewerSteps)
     EXPECT_GE(dt, dtmin);
   }
 }
+
+// Two PD points exactly touching (centre distance = the sum of the radii), closing at 1e-170 m/s,
+// as points just ahead of a stress-wave front do. The contact limit must not be ~0 (it once was:
+// D_max/v evaluated as D_max(v)/v with v^2 underflowing to 0 gave 0, and the full-size brittle
+// cylinder ran at dtmin). Bonded: no contact at all, so no contact limit; unbonded (horizon below
+// the spacing): the Hertz bound D_max/(N v) grows as v^(-1/5), far above dtmax. Either way the step
+// must be dtmax (limit 4).
+TEST(FixAdapt, ContactLimitOfNearlyStillTouchingPointsIsNotZero)
+{
+  const double dx = 0.001;
+  for (const double horizon : {1.5 * dx, 0.9 * dx}) {
+    LammpsSession lmp;
+    lmp.run(fmt::format(R"(
+units si
+atom_style hybrid sphere peri
+atom_modify map array
+comm_modify vel yes
+boundary f f f
+region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {0} 0 0 units box
+set group all diameter {0}
+set group all volume {1}
+set group all mass {2}
+pair_style hybrid/overlay pdem/pmb {3} partial_volume no pdem/hertz/mindlin
+pair_coeff 1 1 pdem/pmb E {4} rho {5} s0 1e-3
+pair_coeff 1 1 pdem/hertz/mindlin E {4} nu 0.25
+velocity all set 0 0 0 units box
+group two id 2
+velocity two set -1e-170 0 0 units box
+fix nve all nve/sphere
+fix a all pdem/adapt 1 pd off contact 50 displace off dtmin 1e-12 dtmax 1e-6
+timestep 1e-6
+thermo_style custom step dt f_a[2]
+run 2
+)",
+                        dx, dx * dx * dx, rho * dx * dx * dx, horizon, E, rho));
+    EXPECT_EQ(lmp.fix_vector("a", 1), 4.0) << "horizon " << horizon;    // [2]: the limit (0-based here)
+    EXPECT_EQ(lmp.fix_vector("a", 0), 1e-6) << "horizon " << horizon;   // [1]: dt
+  }
+}
