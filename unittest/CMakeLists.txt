@@ -100,6 +100,10 @@ add_test(NAME example_laminated_plate_np2
 add_test(NAME example_brittle_cylinder_np2
   COMMAND bash -c "set -o pipefail && out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.brittle_cylinder -var speed 160 -var diam 0.024 -var thick 0.012 -var tmax 5.5e-6 -var tsnap 1e-6 -var dtmax 2e-8 -var pv no -var outdir $out -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' compare.py $out --png $out | tee $out/table && test $(grep -c 'PASS$' $out/table) -eq 1 && test -s $out/cone_160ms.png && test -s $out/damage3d_160ms.png && test -s $out/sections_160ms.png"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/brittle-cylinder)
+# A horizon below one spacing ends the brittle-cylinder deck with its own error line, exit 1, before any atom.
+add_test(NAME example_brittle_cylinder_bad_m
+  COMMAND bash -c "out=$('${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -in in.brittle_cylinder -var m 0.5 -log none -echo none 2>&1); rc=$?; echo \"$out\" | tail -n 2; test $rc -eq 1 && echo \"$out\" | grep -q 'm (horizon in spacings) must be >= 1, got 0.5' && ! echo \"$out\" | grep -q 'Created .* atoms'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/brittle-cylinder)
 # The erosion-stream deck (reduced, defaults: four spheres at 30 m/s, normal incidence) checked by
 # the sweep tool on its own log: counts, removed = inserted - present and target = main body +
 # eroded mass at every thermo row, a finite rate, some erosion (seven PASS lines, exit 0).
@@ -111,6 +115,7 @@ add_test(NAME example_erosion_stream_bad_args
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 example_oblique_impact_np2
   example_laminated_plate_np2 example_brittle_cylinder_np2 example_erosion_stream_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
+set_tests_properties(example_brittle_cylinder_bad_m PROPERTIES ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # tools/pdem_damage_extent.py against a synthetic snapshot whose depth, widths and per-ply volumes
 # are known by hand.
 add_test(NAME damage_extent_tool
