@@ -634,10 +634,11 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
     if (first_bond[i] == end) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    // Bond energies go to a scratch row and are summed after the loop: a fourth accumulator in
-    // the loop would be spilled to the stack (measured: +37% per step when energy is asked for).
-    double *const energy_row = ENERGY ? energy_scratch.data() - first_bond[i] : nullptr;
-    if (ENERGY) std::fill_n(energy_scratch.data(), end - first_bond[i], 0.0);
+    // Bond energies go to a scratch row (bond b at b - first) summed after the loop: a fourth
+    // accumulator in the loop was spilled to the stack, a store-load chain per bond (perf; 7% of
+    // a step that tallies energy on the benchmark cylinder). Broken bonds leave their 0.
+    const int first = first_bond[i];
+    if (ENERGY) std::fill_n(energy_scratch.data(), end - first, 0.0);
     for (int b = first_bond[i]; b < end; b++) {
       ListedBond &bond = list[b];
       const int j = bond.j;
@@ -681,7 +682,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
         const double share = local_pair ? 1.0 : 0.5;
         // 1/2 k s^2 xi, with k xi kept per bond so that no division is needed here.
         const double w = laws::bond_energy(bond.stiffness_length, s_el, 1.0);
-        energy_row[b] = share * w;
+        energy_scratch[b - first] = share * w;
         if (PER_ATOM) {
           if (per_atom_energy) {
             eatom[i] += 0.5 * w;
