@@ -254,11 +254,11 @@ def plot(case, rows, out_png_prefix):
 def section(case, rows, pngs):
     extra = list(case.extra_columns(rows[0]).keys())
     lines = [f"## {case.name}", "", case.intro(), "",
-             "| knob | setting | particles | bonds | steps | wall (s) | memory (MB) | error vs ref | " + " | ".join(extra) + " |",
-             "|---|---|---|---|---|---|---|---|" + "---|" * len(extra)]
+             "| knob | setting | particles | bonds | steps | ranks | wall (s) | memory (MB) | error vs ref | " + " | ".join(extra) + " |",
+             "|---|---|---|---|---|---|---|---|---|" + "---|" * len(extra)]
     for r in rows:
         cols = case.extra_columns(r)
-        lines.append(f"| {r['knob']} | {r['label']} | {r['particles']} | {r['bonds']} | {r['steps']} | "
+        lines.append(f"| {r['knob']} | {r['label']} | {r['particles']} | {r['bonds']} | {r['steps']} | {r['ranks']} | "
                      f"{r['wall_s']:.1f} | {r['memory_mb']:.0f} | {100 * r['error_vs_reference']:.2f}% | "
                      + " | ".join(cols[c] for c in extra) + " |")
     lines += ["", "Cheapest setting (by wall time) within a tolerance of the reference run:", ""]
