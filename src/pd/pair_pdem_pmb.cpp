@@ -625,7 +625,6 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
   // Tallies live in locals: members would be reloaded after every store through f.
   double energy_sum = 0.0, vghost[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   if (TALLY == int(Tally::global) && want_virial) force_before.assign(f, f + 3 * nlocal);
-  if (ENERGY) energy_scratch.resize(ghost_slot);
   double *const point_s0 = atom->s0;
   if (ALPHA) s0_next.assign(nlocal, -HUGE_VAL);
 
@@ -634,11 +633,6 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
     if (first_bond[i] == end) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    // Bond energies go to a scratch row (bond b at b - first) summed after the loop: a fourth
-    // accumulator in the loop was spilled to the stack, a store-load chain per bond (perf; 7% of
-    // a step that tallies energy on the benchmark cylinder). Broken bonds leave their 0.
-    const int first = first_bond[i];
-    if (ENERGY) std::fill_n(energy_scratch.data(), end - first, 0.0);
     for (int b = first_bond[i]; b < end; b++) {
       ListedBond &bond = list[b];
       const int j = bond.j;
@@ -682,7 +676,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
         const double share = local_pair ? 1.0 : 0.5;
         // 1/2 k s^2 xi, with k xi kept per bond so that no division is needed here.
         const double w = laws::bond_energy(bond.stiffness_length, s_el, 1.0);
-        energy_scratch[b - first] = share * w;
+        energy_sum += share * w;
         if (PER_ATOM) {
           if (per_atom_energy) {
             eatom[i] += 0.5 * w;
@@ -710,15 +704,6 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
     f[3 * i] += fxi;
     f[3 * i + 1] += fyi;
     f[3 * i + 2] += fzi;
-    if (ENERGY) {
-      const int n = end - first_bond[i];
-      double part[4] = {0.0, 0.0, 0.0, 0.0};
-      int k = 0;
-      for (; k + 4 <= n; k += 4)
-        for (int q = 0; q < 4; q++) part[q] += energy_scratch[k + q];
-      for (; k < n; k++) part[0] += energy_scratch[k];
-      energy_sum += (part[0] + part[1]) + (part[2] + part[3]);
-    }
   }
   // A point without intact bonds keeps no limit (nothing is left to break).
   if (ALPHA)

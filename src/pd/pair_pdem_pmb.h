@@ -106,7 +106,6 @@ class PairPMB : public LAMMPS_NS::Pair {
   bool families_built = false;    // this pair style has used families (they must not vanish)
   LAMMPS_NS::bigint nbroken = 0;
   std::vector<double> force_before;    // f of local atoms before this style, for the virial
-  std::vector<double> energy_scratch;  // one point's bond energies during eval (see there)
 
   void allocate();
   void derive_pair(int i, int j);
