@@ -243,7 +243,9 @@ def main():
         total = 200e-6 / 1e-8
         say(f"{r['atoms']} points, {r['bonds']} bonds, 2 ranks: {r['step_s']:.3f} s/step over {steps} steps, "
             f"{r['mem_mb']:.0f} MB on the largest rank. Projected for 200 us at dt = 1e-8 s ({total:.0f} steps, "
-            f"PD only; contact adds a few per cent): {r['step_s'] * total / 3600:.1f} h.")
+            f"bonds only): {r['step_s'] * total / 3600:.1f} h. The case deck adds the sphere and glass-glass "
+            "contact: its full-size run to 14 us measured 0.72 s/step on 2 ranks, about 4 h for 200 us "
+            "(examples/brittle-cylinder/README.md).")
         say("")
 
     Path(args.doc).write_text("\n".join(page) + "\nReproduce: `tools/bench_suite.py` (about 10 minutes).\n")
