@@ -48,9 +48,11 @@ pair_style {8}
                      dx, nx, ny, nz, dx * dx * dx, rho * dx * dx * dx, boundary, ntypes, pair_style, pair_coeff);
 }
 
-// Two PD points at distance r0 along x, each of volume V.
-std::string two_points(double r0, double V, double delta, const std::string &coeff_extra)
+// PD points on the x axis at the given positions, each of volume V (the stock material).
+std::string points_on_x(const std::vector<double> &xs, double V, double delta, const std::string &coeff_extra)
 {
+  std::string atoms;
+  for (double x : xs) atoms += fmt::format("create_atoms 1 single {} 0 0 units box\n", x);
   return fmt::format(R"(
 units si
 atom_style peri
@@ -58,15 +60,19 @@ atom_modify map array
 boundary s s s
 region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
 create_box 1 box
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single {0} 0 0 units box
-set group all volume {1}
+{0}set group all volume {1}
 set group all mass {2}
 pair_style pdem/pmb {3} partial_volume no
 pair_coeff 1 1 E {4} rho {5} {6}
 thermo_style custom step pe
 )",
-                     r0, V, rho * V, delta, E, rho, coeff_extra);
+                     atoms, V, rho * V, delta, E, rho, coeff_extra);
+}
+
+// Two PD points at distance r0 along x, each of volume V.
+std::string two_points(double r0, double V, double delta, const std::string &coeff_extra)
+{
+  return points_on_x({0.0, r0}, V, delta, coeff_extra);
 }
 
 // Share of point i's family (reference positions x0, horizon delta, equal volumes, no partial
@@ -487,28 +493,8 @@ TEST(PairPMB, CompressionRaisesTheCriticalStretch)
   const double d = 0.001, s0 = 5e-4;
   for (const bool with_alpha : {true, false}) {
     LammpsSession lmp;
-    lmp.run(fmt::format(R"(
-units si
-atom_style peri
-atom_modify map array
-boundary s s s
-region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
-create_box 1 box
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single {0} 0 0 units box
-create_atoms 1 single {1} 0 0 units box
-create_atoms 1 single {2} 0 0 units box
-set group all volume 1e-9
-set group all mass 2.2e-6
-pair_style pdem/pmb {3} partial_volume no
-pair_coeff 1 1 E 22.35e9 rho 2200 s0 {4} {5}
-compute dmg all pdem/damage/atom
-group a id 1
-group d id 4
-group cd id 3 4
-run 0
-)",
-                        d, 2 * d, 3 * d, 1.5 * d, s0, with_alpha ? "alpha 0.25" : ""));
+    lmp.run(points_on_x({0.0, d, 2 * d, 3 * d}, 1e-9, 1.5 * d, fmt::format("s0 {} {}", s0, with_alpha ? "alpha 0.25" : "")) +
+            "compute dmg all pdem/damage/atom\ngroup a id 1\ngroup d id 4\ngroup cd id 3 4\nrun 0");
     // Step 1: compress A-B and C-D by 1% (A and D move inwards); the raises are set from this.
     lmp.run(fmt::format("displace_atoms a move {} 0 0 units box\ndisplace_atoms d move {} 0 0 units box\nrun 0",
                         0.01 * d, -0.01 * d));
