@@ -17,6 +17,7 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -255,7 +256,8 @@ void PairHertzMindlin::init_style()
     if (!contacts) error->all(FLERR, "Pair style pdem/hertz/mindlin could not create its history fix");
     contacts->set_values_per_contact(history_size);
   }
-  bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  bonds = nullptr;    // found in setup(): pair pdem/pmb may create its storage after this init
+  candidates.valid = false;
   overlap_warned = false;
   // Recording sphere contact forces is off unless a compute asks again in this run's init.
   want_sphere_force = false;
@@ -316,8 +318,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
   const bool setup = update->setupflag != 0;
   const double dt = setup ? 0.0 : update->dt;
   const int inum = list->inum;
-  const int *ilist = list->ilist, *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const int *ilist = list->ilist;
   const int nvalues = history_size;
   const bool record_sphere_force = want_sphere_force;
   static constexpr double no_spin[3] = {0.0, 0.0, 0.0};
@@ -327,8 +328,9 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
+    const int *jlist;
+    int jnum;
+    row(ii, i, jlist, jnum);
     new_partner.clear();
     new_values.clear();
 
@@ -341,7 +343,6 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
         continue;
       }
       if (g.D > extreme_overlap * std::min(radius[i], radius[j]) && !overlap_warned) warn_overlap(i, j, g.D);
-      if (joined_by_intact_bond(i, j)) continue;
       const int jtype = type[j];
       const laws::ContactPair cp(e_star[itype][jtype], g_star[itype][jtype],
                                  laws::effective_radius(radius[i], radius[j]),
@@ -453,6 +454,7 @@ void PairHertzMindlin::compute(int eflag, int vflag)
       &PairHertzMindlin::eval<true, false, true, false>,   &PairHertzMindlin::eval<true, false, true, true>,
       &PairHertzMindlin::eval<true, true, false, false>,   &PairHertzMindlin::eval<true, true, false, true>,
       &PairHertzMindlin::eval<true, true, true, false>,    &PairHertzMindlin::eval<true, true, true, true>};
+  refresh_candidates(update->setupflag != 0);
   const int which = (any_damping ? 8 : 0) + (any_friction ? 4 : 0) + (any_rolling ? 2 : 0) + (limit_damping ? 0 : 1);
   (this->*kernels[which])(ev && eflag_either, ev && vflag_either);
 }
@@ -465,6 +467,104 @@ bool PairHertzMindlin::joined_by_intact_bond(int i, int j) const
   return p >= 0 && !bonds->broken[i][p];
 }
 
+void PairHertzMindlin::setup()
+{
+  bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  if (bonds) {
+    bonds->record_breaks = true;
+    bonds->breaks_since_look.clear();
+  }
+  candidates.valid = false;
+}
+
+bool PairHertzMindlin::filters_bonds() const { return bonds && bonds->built; }
+
+// Neighbours of row ii (atom i) that a contact can join.
+void PairHertzMindlin::row(int ii, int i, const int *&partners, int &count) const
+{
+  if (candidates.valid) {
+    partners = candidates.partners.data() + candidates.first[ii];
+    count = candidates.first[ii + 1] - candidates.first[ii];
+  } else {
+    partners = list->firstneigh[i];
+    count = list->numneigh[i];
+  }
+}
+
+// Current candidates for this step: rebuilt after a re-neighbouring (or when asked), else only the
+// pairs whose bonds broke since the last look are added.
+void PairHertzMindlin::refresh_candidates(bool rebuild)
+{
+  if (!filters_bonds()) {
+    candidates.valid = false;
+    return;
+  }
+  if (rebuild || !candidates.valid || candidates.built_at_call != neighbor->ncalls ||
+      candidates.built_at_step != neighbor->lastcall)
+    rebuild_candidates();
+  else if (!bonds->breaks_since_look.empty())
+    add_broken_pairs();
+  bonds->breaks_since_look.clear();
+}
+
+void PairHertzMindlin::rebuild_candidates()
+{
+  const int inum = list->inum;
+  candidates.first.assign(inum + 1, 0);
+  candidates.partners.clear();
+  candidates.row_of.assign(atom->nlocal, -1);
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = list->ilist[ii];
+    candidates.first[ii] = static_cast<int>(candidates.partners.size());
+    if (i < atom->nlocal) candidates.row_of[i] = ii;
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!joined_by_intact_bond(i, j)) candidates.partners.push_back(j);
+    }
+  }
+  candidates.first[inum] = static_cast<int>(candidates.partners.size());
+  candidates.built_at_call = neighbor->ncalls;
+  candidates.built_at_step = neighbor->lastcall;
+  candidates.valid = true;
+}
+
+// A pair whose bond broke joins both its ends' rows (an end that is a ghost here is the owning
+// rank's to add), if the neighbor list holds it: a pair outside it cannot come within the
+// contact cutoff before the next re-neighbouring.
+void PairHertzMindlin::add_broken_pairs()
+{
+  std::vector<std::pair<int, int>> added;    // (row, partner)
+  auto add = [&](int i, int j) {
+    if (i >= atom->nlocal || candidates.row_of[i] < 0) return;
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++)
+      if ((jlist[jj] & NEIGHMASK) == j) {
+        added.emplace_back(candidates.row_of[i], j);
+        return;
+      }
+  };
+  for (const auto &[i, j] : bonds->breaks_since_look) {
+    add(i, j);
+    add(j, i);
+  }
+  if (added.empty()) return;
+  std::sort(added.begin(), added.end());
+  const int inum = static_cast<int>(candidates.first.size()) - 1;
+  std::vector<int> first(inum + 1, 0), partners;
+  partners.reserve(candidates.partners.size() + added.size());
+  size_t next = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    first[ii] = static_cast<int>(partners.size());
+    partners.insert(partners.end(), candidates.partners.begin() + candidates.first[ii],
+                    candidates.partners.begin() + candidates.first[ii + 1]);
+    for (; next < added.size() && added[next].first == ii; next++) partners.push_back(added[next].second);
+  }
+  first[inum] = static_cast<int>(partners.size());
+  candidates.first.swap(first);
+  candidates.partners.swap(partners);
+}
+
 double PairHertzMindlin::contact_time_step(double steps)
 {
   constexpr double pi = 3.14159265358979323846;
@@ -473,10 +573,13 @@ double PairHertzMindlin::contact_time_step(double steps)
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int *type = atom->type;
   if (list) {
+    refresh_candidates(false);
     for (int ii = 0; ii < list->inum; ii++) {
       const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int *jlist;
+      int jnum;
+      row(ii, i, jlist, jnum);
+      for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
         const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -496,8 +599,7 @@ double PairHertzMindlin::contact_time_step(double steps)
           // Time to close the gap plus 1/steps of the Hertz overlap: (gap + D_max/steps)/closing.
           limit = gap / closing + laws::hertz_max_overlap_per_speed(m_star, E_star, R_star, closing) / steps;
         }
-        // Bonded PD points never touch (see eval); the family lookup only for a pair that would limit.
-        if (limit < local && !joined_by_intact_bond(i, j)) local = limit;
+        local = std::min(local, limit);    // bonded PD pairs are not candidates (they never touch)
       }
     }
   }
@@ -561,6 +663,10 @@ void PairHertzMindlin::read_restart(FILE *fp)
     }
 }
 
-double PairHertzMindlin::memory_usage() { return Pair::memory_usage(); }
+double PairHertzMindlin::memory_usage()
+{
+  return Pair::memory_usage() +
+      sizeof(int) * (candidates.first.capacity() + candidates.partners.capacity() + candidates.row_of.capacity());
+}
 
 }    // namespace PDEM

@@ -24,6 +24,7 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   void coeff(int, char **) override;
   void init_style() override;
   double init_one(int, int) override;
+  void setup() override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -75,6 +76,24 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   void derive_pair(int i, int j);
   bool touches_any(int type) const;    // some pair with this type is set explicitly
   bool joined_by_intact_bond(int i, int j) const;    // PD points with an intact bond (i local)
+
+  // The pairs a contact can join: the neighbor list less the PD pairs joined by an intact bond
+  // (they interact through the bond and never touch). Inside an intact PD body the contact cutoff
+  // (2 r + skin) lies within the horizon, so this list is nearly empty and the step pays for
+  // contacts, not for lattice neighbours. Rebuilt when the neighbor list is; a bond that breaks in
+  // between adds its pair (FixBonds::breaks_since_look). Rows follow the list's ilist order.
+  struct Candidates {
+    std::vector<int> first;     // row ii: partners[first[ii] .. first[ii + 1])
+    std::vector<int> partners;  // local or ghost indices, special bits stripped
+    std::vector<int> row_of;    // local atom -> its row, or -1
+    LAMMPS_NS::bigint built_at_call = -1, built_at_step = -1;    // neighbor->ncalls, lastcall
+    bool valid = false;
+  } candidates;
+  bool filters_bonds() const;
+  void refresh_candidates(bool rebuild);
+  void rebuild_candidates();
+  void add_broken_pairs();
+  void row(int ii, int i, const int *&partners, int &count) const;
   template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void eval(int eflag, int vflag);
 };
 

@@ -9,6 +9,9 @@
 
 #include "common/fix_peratom_records.h"
 
+#include <utility>
+#include <vector>
+
 namespace PDEM {
 
 class FixBonds : public FixPerAtomRecords {
@@ -49,6 +52,13 @@ class FixBonds : public FixPerAtomRecords {
   double **plastic_set = nullptr;            // permanent stretch s_p (plastic bonds only)
   double *family_volume = nullptr;           // sum of beta V_j over the initial family
   double *broken_volume = nullptr;           // the part of it whose bonds have broken
+
+  // Bonds broken since a contact style last looked, as (local point, local or ghost partner):
+  // pair pdem/hertz/mindlin asks for them (a PD pair that loses its bond may touch from then on)
+  // and empties the log each step. Nothing is recorded unless asked for. Indices are valid until
+  // the next re-neighbouring, when pair pdem/pmb empties the log.
+  bool record_breaks = false;
+  std::vector<std::pair<int, int>> breaks_since_look;
 
  private:
   int nmax_local = 0;

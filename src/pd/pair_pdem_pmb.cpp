@@ -577,6 +577,7 @@ void PairPMB::break_bond(int i, ListedBond &bond)
   const double beta_vv = partial_volume_of(i, j, 1.0 / bond.inv_ref_length) * vfrac[i] * vfrac[j];
   bonds->broken[i][bond.slot_i] = 1;
   bonds->broken_volume[i] += beta_vv / atom->vfrac[i];
+  if (bonds->record_breaks) bonds->breaks_since_look.emplace_back(i, j);
   if (bond.slot_j != ghost_slot) {
     bonds->broken[j][bond.slot_j] = 1;
     bonds->broken_volume[j] += beta_vv / atom->vfrac[j];
@@ -748,7 +749,10 @@ void PairPMB::compute(int eflag, int vflag)
   if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
   const bool list_may_change = list_stale || neighbor->ago == 0;    // the same on every rank
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
-  if (list_may_change) resolve_missing_partners();
+  if (list_may_change) {
+    resolve_missing_partners();
+    bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
+  }
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
       : (eflag_either || vflag_either)          ? int(Tally::global)

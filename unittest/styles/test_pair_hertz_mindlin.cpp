@@ -533,26 +533,30 @@ TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
 TEST(PairHertzMindlin, BondedPdPointsDoNotTouchBrokenOnesDo)
 {
   const double r = 0.0005, V = 8 * r * r * r, rho = 2200, E = 22.35e9;
-  auto scene = [&](double s0) {
+  auto scene = [&](double s0, const std::string &styles) {
     return PDEM::test::contact_box("hybrid sphere peri", 0.01, 1) + fmt::format(R"(
 create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {0} 0 0 units box
 set type 1 diameter {1}
 set type 1 volume {2}
 set type 1 mass {3}
-pair_style hybrid/overlay pdem/pmb 0.0015 partial_volume no pdem/hertz/mindlin
+pair_style hybrid/overlay {7}
 pair_coeff 1 1 pdem/pmb E {4} rho {5} s0 {6}
 pair_coeff 1 1 pdem/hertz/mindlin E {4} nu 0.25
 fix nve all nve
 run 0
 )",
-                       2 * r, 2 * r, V, rho * V, E, rho, s0);
+                       2 * r, 2 * r, V, rho * V, E, rho, s0, styles);
   };
   const double c = 12.0 * E / (pi * std::pow(0.0015, 4));
   const double D = 1e-6;    // push the points together by 1 um
+  // Either order of the sub-styles (the contact style finds pdem/pmb's families in setup()).
+  for (const std::string styles : {"pdem/pmb 0.0015 partial_volume no pdem/hertz/mindlin",
+                                   "pdem/hertz/mindlin pdem/pmb 0.0015 partial_volume no"})
   for (double s0 : {1.0, 1e-4}) {
+    SCOPED_TRACE(styles);
     LammpsSession lmp;
-    lmp.run(scene(s0));
+    lmp.run(scene(s0, styles));
     // s0 = 1e-4: first pull the bond apart so that it breaks, then push the points together.
     if (s0 < 1.0) lmp.run(fmt::format("set atom 2 x {}\nrun 0", 2 * r * 1.01));
     lmp.run(fmt::format("set atom 2 x {:.17g}\nrun 0", 2 * r - D));
@@ -564,6 +568,56 @@ run 0
       EXPECT_NEAR(fx, bond, 1e-9 * std::fabs(bond)) << "bonded: bond force only";
     else
       EXPECT_NEAR(fx, hertz, 1e-9 * std::fabs(hertz)) << "broken: Hertz contact only";
+  }
+}
+
+// A bond that breaks during a run makes its pair a contact candidate in that run (the style keeps
+// only unbonded pairs between re-neighbourings and adds a pair when its bond breaks). Point B flies
+// off bonded point A at v, the bond (s0 = 1e-5) breaks after 10 nm, a reflecting wall 10 um out
+// sends B back at v, and B must bounce off A as Hertz says: A does not move (not integrated), so
+// 1/2 m_B v^2 = 8/15 E* sqrt(R*) D^5/2 gives the peak overlap, and the rebound speed is v. No
+// re-neighbouring happens (skin 2 mm, B moves 10 um). On 2 ranks A and B are on different ranks.
+// Tolerance 1%: the bond takes 0.08% of the kinetic energy before it breaks, the overlap is sampled
+// every 10 steps (0.1 us against a 7.7 us contact: < 0.05%), and dt/t_c = 0.13%.
+TEST(PairHertzMindlin, PdPointsWhoseBondBreaksInARunTouchInThatRun)
+{
+  const double r = 0.0005, V = 8 * r * r * r, rho = 2200, E = 22.35e9, v = 1.0, dt = 1e-8;
+  // Either order of the sub-styles: the contact style finds pdem/pmb's families in setup().
+  for (const char *styles : {"pdem/pmb 0.0015 partial_volume no pdem/hertz/mindlin",
+                             "pdem/hertz/mindlin pdem/pmb 0.0015 partial_volume no"}) {
+  SCOPED_TRACE(styles);
+  LammpsSession lmp;
+  lmp.run("processors * 1 1\n" + PDEM::test::contact_box("hybrid sphere peri", 0.01, 1) + fmt::format(R"(
+neighbor 0.002 bin
+create_atoms 1 single -0.0002 0 0 units box
+create_atoms 1 single 0.0008 0 0 units box
+set type 1 diameter {0}
+set type 1 volume {1}
+set type 1 mass {2}
+pair_style hybrid/overlay {7}
+pair_coeff 1 1 pdem/pmb E {3} rho {4} s0 1e-5
+pair_coeff 1 1 pdem/hertz/mindlin E {3} nu 0.25
+group b id 2
+velocity b set {5} 0 0 units box
+fix nve b nve
+fix wall b wall/reflect xhi 0.00081 units box
+compute dmg all pdem/damage/atom
+timestep {6}
+run 0
+)",
+                                                                              2 * r, V, rho * V, E, rho, v, dt, styles));
+  const double E_star = E / (2 * (1 - 0.0625));
+  const double D_hertz = std::pow(15.0 * rho * V * v * v / (16.0 * E_star * std::sqrt(0.5 * r)), 0.4);
+  double D_max = 0.0, vx = 0.0;
+  for (int chunk = 0; chunk < 300 && !::testing::Test::HasFailure(); chunk++) {
+    lmp.run("run 10 pre no post no");
+    const auto x = lmp.gather("x", 3), vel = lmp.gather("v", 3);
+    D_max = std::max(D_max, 2 * r - (x[3] - x[0]));
+    vx = vel[3];
+  }
+  EXPECT_EQ(lmp.gather("c_dmg", 1)[0], 1.0) << "the bond must have broken";
+  EXPECT_NEAR(D_max, D_hertz, 0.01 * D_hertz) << "peak overlap of B on A";
+  EXPECT_NEAR(vx, v, 0.01 * v) << "B leaves A at the speed it came";
   }
 }
 
