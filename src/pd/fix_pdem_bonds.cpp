@@ -6,6 +6,7 @@
 #include "memory.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -25,6 +26,7 @@ void FixBonds::set_arrays(int i)
   npartner[i] = 0;
   owner[i] = 0;
   family_volume[i] = broken_volume[i] = 0.0;
+  raise_used[i] = HUGE_VAL;
 }
 
 FixBonds::~FixBonds()
@@ -37,6 +39,7 @@ FixBonds::~FixBonds()
   memory->destroy(plastic_set);
   memory->destroy(family_volume);
   memory->destroy(broken_volume);
+  memory->destroy(raise_used);
 }
 
 void FixBonds::grow_bond_arrays(int nrows)
@@ -54,6 +57,7 @@ void FixBonds::grow_arrays(int nmax)
   memory->grow(owner, nmax, "pdem/bonds:owner");
   memory->grow(family_volume, nmax, "pdem/bonds:family_volume");
   memory->grow(broken_volume, nmax, "pdem/bonds:broken_volume");
+  memory->grow(raise_used, nmax, "pdem/bonds:raise_used");
   nmax_local = nmax;
   grow_bond_arrays(nmax);
 }
@@ -96,6 +100,7 @@ void FixBonds::copy_arrays(int i, int j, int)
   owner[j] = owner[i];
   family_volume[j] = family_volume[i];
   broken_volume[j] = broken_volume[i];
+  raise_used[j] = raise_used[i];
   const int n = npartner[i];
   if (n == 0) return;
   std::memcpy(partner[j], partner[i], n * sizeof(tagint));
@@ -104,16 +109,18 @@ void FixBonds::copy_arrays(int i, int j, int)
   if (has_plastic_set) std::memcpy(plastic_set[j], plastic_set[i], n * sizeof(double));
 }
 
-// One atom's family as doubles: n, owner ID, family volume, broken volume, then per bond
+// One atom's family as doubles: n, owner ID, family volume, broken volume, raise used, then per bond
 // (partner ID, reference length, broken flag[, plastic set]).
 int FixBonds::pack_exchange(int i, double *buf)
 {
+  save_listed_state();    // the first atom to leave: the list's indices are still those of the atoms
   int m = 0;
   const int n = npartner[i];
   buf[m++] = n;
   buf[m++] = ubuf(owner[i]).d;
   buf[m++] = family_volume[i];
   buf[m++] = broken_volume[i];
+  buf[m++] = raise_used[i];
   for (int p = 0; p < n; p++) {
     buf[m++] = ubuf(partner[i][p]).d;
     buf[m++] = ref_length[i][p];
@@ -132,6 +139,7 @@ int FixBonds::unpack_exchange(int i, double *buf)
   owner[i] = (tagint) ubuf(buf[m++]).i;
   family_volume[i] = buf[m++];
   broken_volume[i] = buf[m++];
+  raise_used[i] = buf[m++];
   for (int p = 0; p < n; p++) {
     partner[i][p] = (tagint) ubuf(buf[m++]).i;
     ref_length[i][p] = buf[m++];
@@ -141,8 +149,15 @@ int FixBonds::unpack_exchange(int i, double *buf)
   return m;
 }
 
+int FixBonds::setmask()
+{
+  return LAMMPS_NS::FixConst::PRE_EXCHANGE | LAMMPS_NS::FixConst::MIN_PRE_EXCHANGE |
+      LAMMPS_NS::FixConst::POST_RUN;
+}
+
 void FixBonds::write_restart(FILE *fp)
 {
+  save_listed_state();    // called on every rank, before the per-atom records are packed
   const double state[3] = {built ? 1.0 : 0.0, (double) max_partners, has_plastic_set ? 1.0 : 0.0};
   write_global(fp, state, 3);
 }
@@ -152,6 +167,7 @@ void FixBonds::restart(char *buf)
   auto *list = reinterpret_cast<double *>(buf);
   set_width(static_cast<int>(list[1]), list[2] != 0.0);
   built = list[0] != 0.0;
+  restored = true;
 }
 
 int FixBonds::size_restart(int i) { return 1 + values_per_atom(npartner[i]); }

@@ -9,6 +9,7 @@
 
 #include "common/fix_peratom_records.h"
 
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,17 @@ class FixBonds : public FixPerAtomRecords {
 
   // Sizes the per-bond arrays once families are known; keeps any existing content.
   void set_width(int max_partners, bool with_plastic_set);
+
+  // Hooks for state pair pdem/pmb keeps in its own bond list during a run (plastic sets): saved
+  // here before atoms move between ranks or are re-sorted (pre-exchange, and the first atom packed
+  // for migration, as fix balance migrates atoms in its own pre-exchange), at the end of each run
+  // and before a restart file is written. Nothing is called when no pair style registered a saver.
+  int setmask() override;
+  void setup_pre_exchange() override { save_listed_state(); }
+  void pre_exchange() override { save_listed_state(); }
+  void min_pre_exchange() override { save_listed_state(); }
+  void post_run() override { save_listed_state(); }
+  std::function<void()> listed_state_saver;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -52,6 +64,8 @@ class FixBonds : public FixPerAtomRecords {
   double **plastic_set = nullptr;            // permanent stretch s_p (plastic bonds only)
   double *family_volume = nullptr;           // sum of beta V_j over the initial family
   double *broken_volume = nullptr;           // the part of it whose bonds have broken
+  double *raise_used = nullptr;              // alpha: the critical-stretch raise the last evaluation used
+  bool restored = false;                     // read from a restart file, not evaluated since
 
   // Bonds broken since a contact style last looked, as (local point, local or ghost partner):
   // pair pdem/hertz/mindlin asks for them (a PD pair that loses its bond may touch from then on)
@@ -62,8 +76,12 @@ class FixBonds : public FixPerAtomRecords {
 
  private:
   int nmax_local = 0;
+  void save_listed_state()
+  {
+    if (listed_state_saver) listed_state_saver();
+  }
   void grow_bond_arrays(int nrows);
-  int values_per_atom(int n) const { return 4 + n * (has_plastic_set ? 4 : 3); }
+  int values_per_atom(int n) const { return 5 + n * (has_plastic_set ? 4 : 3); }
 };
 
 }    // namespace PDEM

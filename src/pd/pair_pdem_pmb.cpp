@@ -19,6 +19,8 @@
 #include <functional>
 #include <cstring>
 #include <limits>
+#include <numeric>
+#include <unordered_map>
 
 using namespace LAMMPS_NS;
 
@@ -44,6 +46,9 @@ PairPMB::PairPMB(LAMMPS *lmp) : Pair(lmp)
 
 PairPMB::~PairPMB()
 {
+  // The bond storage outlives this style (it keeps the families for a later pair style).
+  if (auto *storage = dynamic_cast<FixBonds *>(modify->get_fix_by_id(bonds_fix_id)))
+    storage->listed_state_saver = nullptr;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -259,6 +264,7 @@ void PairPMB::init_style()
   if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(bonds_fix_id) + " all PDEM/BONDS"));
   if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", bonds_fix_id);
   if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
+  bonds->listed_state_saver = [this]() { save_plastic_sets(); };
 
   // Ghosts must reach every partner of a local point until the next reneighbouring: the longest
   // intact bond plus the skin (each of two atoms may move skin/2 before a rebuild is forced).
@@ -431,7 +437,10 @@ void PairPMB::compile_bond_list()
   if (surface_correction && surface_factor.size() < static_cast<size_t>(nall))
     error->one(FLERR, "Pair pdem/pmb: surface correction factors are missing for ghost atoms");
 
+  // Plastic sets not yet saved must belong to these very atoms (FixBonds saves them before atoms move).
+  save_plastic_sets();
   bond_list.clear();
+  listed_plastic_set.clear();
   unresolved_partners.clear();
   first_bond.assign(nlocal + 1, 0);
   for (int i = 0; i < nlocal; i++) {
@@ -471,6 +480,7 @@ void PairPMB::compile_bond_list()
       if (surface_correction) bond.stiffness_length *= 0.5 * (surface_factor[i] + surface_factor[j]);
       bond.crit_stretch = crit_stretch[ti][type[j]];
       bond_list.push_back(bond);
+      if (any_plastic) listed_plastic_set.push_back(bonds->plastic_set[i][p]);
     }
   }
   first_bond[nlocal] = static_cast<int>(bond_list.size());
@@ -500,6 +510,39 @@ bool PairPMB::refresh_ghost_partners()
     }
   }
   return true;
+}
+
+// Writes the listed plastic sets back to the family storage of both ends. Points are found by ID:
+// fixes acting before this save in the same pre-exchange (fix deposit, fix evaporate) may have
+// inserted, deleted or moved local atoms. A point no longer here took its storage with it.
+void PairPMB::save_plastic_sets()
+{
+  if (!plastic_sets_unsaved) return;
+  plastic_sets_unsaved = false;
+  const int nlocal = atom->nlocal, nlisted = static_cast<int>(listed_tags.size());
+  const tagint *tag = atom->tag;
+  std::vector<int> now(nlisted);
+  bool moved = false;
+  for (int k = 0; k < nlisted; k++) {
+    now[k] = (k < nlocal && tag[k] == listed_tags[k]) ? k : -1;
+    moved |= now[k] < 0;
+  }
+  if (moved) {
+    std::unordered_map<tagint, int> where;
+    for (int m = 0; m < nlocal; m++) where[tag[m]] = m;
+    for (int k = 0; k < nlisted; k++)
+      if (now[k] < 0) {
+        const auto it = where.find(listed_tags[k]);
+        if (it != where.end()) now[k] = it->second;
+      }
+  }
+  double **plastic_set = bonds->plastic_set;
+  for (int i = 0; i < nlisted; i++)
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      const ListedBond &bond = bond_list[b];
+      if (now[i] >= 0) plastic_set[now[i]][bond.slot_i] = listed_plastic_set[b];
+      if (bond.slot_j != ghost_slot && now[bond.j] >= 0) plastic_set[now[bond.j]][bond.slot_j] = listed_plastic_set[b];
+    }
 }
 
 // atom->map() without reading past the map array: a deleted atom's ID may exceed its length.
@@ -618,7 +661,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
   double *const f = atom->f[0];
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
-  double **plastic_set = bonds->plastic_set;
+  double *const listed_set = listed_plastic_set.data();
   ListedBond *list = bond_list.data();
   const bool want_virial = vflag_either;
   const bool per_atom_energy = eflag_atom, per_atom_virial = vflag_atom;
@@ -627,7 +670,11 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
   double energy_sum = 0.0, vghost[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   if (TALLY == int(Tally::global) && want_virial) force_before.assign(f, f + 3 * nlocal);
   double *const point_s0 = atom->s0;
-  if (ALPHA) s0_next.assign(nlocal, -HUGE_VAL);
+  if (ALPHA) {
+    s0_next.assign(nlocal, -HUGE_VAL);
+    for (int i = 0; i < nlocal; i++) bonds->raise_used[i] = point_s0[i];
+  }
+  if (PLASTIC) plastic_sets_unsaved = true;
 
   for (int i = 0; i < nlocal; i++) {
     const int end = first_bond[i + 1];
@@ -656,10 +703,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
       double s_el = s;
       if (PLASTIC) {
         const double yield = yield_stretch[type[i]][type[j]];
-        double set = plastic_set[i][bond.slot_i];
-        s_el = laws::elastic_stretch_with_yield(s, yield, set);
-        plastic_set[i][bond.slot_i] = set;
-        if (bond.slot_j != ghost_slot) plastic_set[j][bond.slot_j] = set;
+        s_el = laws::elastic_stretch_with_yield(s, yield, listed_set[b]);
       }
       // Force on i per unit of (x_j - x_i).
       const double fr = laws::bond_force(bond.stiffness_length * bond.inv_ref_length, s_el) / r;
@@ -707,8 +751,11 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
     f[3 * i + 2] += fzi;
   }
   // A point without intact bonds keeps no limit (nothing is left to break).
-  if (ALPHA)
+  if (ALPHA) {
     for (int i = 0; i < nlocal; i++) point_s0[i] = s0_next[i] > -HUGE_VAL ? s0_next[i] : HUGE_VAL;
+    last_eval_tags.assign(atom->tag, atom->tag + nlocal);
+    last_eval_x.assign(x, x + 3 * nlocal);
+  }
   if (!ENERGY) return;
   if (eflag_global) eng_vdwl += energy_sum;
   if (vflag_global) {
@@ -726,6 +773,38 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
   }
 }
 
+// The evaluation that sets up a run repeats the last one when nothing moved since (a run that
+// follows another, or one read from a restart file written mid-run): its breaking test then takes,
+// per point, the larger of the raise that evaluation used and the one it computed, so that it
+// breaks nothing the last evaluation kept (a lower raise could) and the run continues as if
+// unbroken. Points moved since (displace_atoms, set) take the computed raise, as a step does.
+// Collective (forward communication to ghosts).
+void PairPMB::raises_for_setup()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const tagint *tag = atom->tag;
+  const double *x = atom->x[0];
+  double *point_s0 = atom->s0;
+  std::vector<int> by_tag(last_eval_tags.size());
+  std::iota(by_tag.begin(), by_tag.end(), 0);
+  std::sort(by_tag.begin(), by_tag.end(), [&](int a, int b) { return last_eval_tags[a] < last_eval_tags[b]; });
+  auto unmoved = [&](int i) {
+    if (bonds->restored) return true;
+    const auto it = std::lower_bound(by_tag.begin(), by_tag.end(), tag[i],
+                                     [&](int k, tagint t) { return last_eval_tags[k] < t; });
+    if (it == by_tag.end() || last_eval_tags[*it] != tag[i]) return false;
+    return std::equal(x + 3 * i, x + 3 * i + 3, last_eval_x.begin() + 3 * *it);
+  };
+  setup_raise.assign(point_s0, point_s0 + nall);
+  for (int i = 0; i < nlocal; i++)
+    if (unmoved(i)) setup_raise[i] = std::max(point_s0[i], bonds->raise_used[i]);
+  comm_forward = 1;
+  forward_values = &setup_raise;
+  comm->forward_comm(this);
+  std::copy(setup_raise.begin(), setup_raise.begin() + nall, point_s0);
+  bonds->restored = false;
+}
+
 // Surface-correction factor of each local point from its initial family volume; ghosts receive
 // their owners' by forward communication. Collective: called on every rank at the same steps.
 void PairPMB::exchange_surface_factors()
@@ -738,6 +817,7 @@ void PairPMB::exchange_surface_factors()
     surface_factor[i] = laws::surface_correction_factor(bulk, bonds->family_volume[i]);
   }
   comm_forward = 1;
+  forward_values = &surface_factor;
   comm->forward_comm(this);
 }
 
@@ -753,6 +833,8 @@ void PairPMB::compute(int eflag, int vflag)
     resolve_missing_partners();
     bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
   }
+
+  if (any_alpha && update->setupflag) raises_for_setup();
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
       : (eflag_either || vflag_either)          ? int(Tally::global)
@@ -786,7 +868,7 @@ void PairPMB::for_each_intact_bond(const std::function<void(const BondView &)> &
       const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       double s = laws::stretch_from_inverse(r, bond.inv_ref_length);
       if (any_plastic) {
-        double set = bonds->plastic_set[i][bond.slot_i];
+        double set = listed_plastic_set[b];
         s = laws::elastic_stretch_with_yield(s, yield_stretch[type[i]][type[j]], set);
       }
       BondView view;
@@ -905,13 +987,13 @@ double PairPMB::memory_usage()
 
 int PairPMB::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
-  for (int k = 0; k < n; k++) buf[k] = surface_factor[list[k]];
+  for (int k = 0; k < n; k++) buf[k] = (*forward_values)[list[k]];
   return n;
 }
 
 void PairPMB::unpack_forward_comm(int n, int first, double *buf)
 {
-  for (int k = 0; k < n; k++) surface_factor[first + k] = buf[k];
+  for (int k = 0; k < n; k++) (*forward_values)[first + k] = buf[k];
 }
 
 void *PairPMB::extract(const char *name, int &dim)

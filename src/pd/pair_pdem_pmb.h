@@ -90,10 +90,23 @@ class PairPMB : public LAMMPS_NS::Pair {
   double **micromodulus = nullptr, **crit_stretch = nullptr, **yield_stretch = nullptr, **alpha = nullptr;
   bool any_plastic = false, any_alpha = false;
   std::vector<double> s0_next;    // per local point: next step's compression raise (alpha only)
+  // alpha: positions of the local points at the last evaluation, to tell a setup evaluation that
+  // repeats it (nothing moved) from one at a new state; see raises_for_setup().
+  std::vector<LAMMPS_NS::tagint> last_eval_tags;
+  std::vector<double> last_eval_x;
+  std::vector<double> setup_raise;             // per local and ghost point
+  std::vector<double> *forward_values = nullptr;    // what pack/unpack_forward_comm carry
+  void raises_for_setup();
   double max_crit_stretch = 0.0;
 
   FixBonds *bonds = nullptr;
   std::vector<ListedBond> bond_list;
+  // Permanent set s_p of each listed bond (plastic bonds only), kept here during a run so that the
+  // force loop reads and writes it in list order; saved to both ends' family storage by
+  // save_plastic_sets() when FixBonds asks (before atoms move, after a run, before a restart).
+  std::vector<double> listed_plastic_set;
+  bool plastic_sets_unsaved = false;
+  void save_plastic_sets();
   std::vector<int> first_bond;                  // CSR offsets into bond_list, per local atom
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
   std::vector<LAMMPS_NS::imageint> listed_images;

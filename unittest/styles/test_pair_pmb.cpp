@@ -363,11 +363,12 @@ namespace {
 
 // A block hit by a fast punch of its top-centre points: bonds break, damage spreads.
 // `preamble`: commands that must precede the box (newton, processors).
-std::string punched_block(const std::string &preamble, const std::string &coeff_extra = "")
+std::string punched_block(const std::string &preamble, const std::string &coeff_extra = "",
+                          const std::string &boundary = "s s s")
 {
   const double dx = 0.0005, delta = 3.0002 * dx;
   return preamble + "\n" + block(dx, 16, 8, 8, fmt::format("pdem/pmb {}", delta),
-               fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4 {}", E, rho, coeff_extra)) +
+               fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4 {}", E, rho, coeff_extra), boundary) +
       R"(
 compute dmg all pdem/damage/atom
 region punch block 6 10 2 6 6 INF
@@ -384,9 +385,10 @@ struct Snapshot {
   std::vector<double> x, damage;
 };
 
-Snapshot snapshot(LammpsSession &lmp, const std::vector<double> &x0)
+// `positions`: a per-atom quantity of 3 values, e.g. unwrapped coordinates from a compute.
+Snapshot snapshot(LammpsSession &lmp, const std::vector<double> &x0, const std::string &positions = "x")
 {
-  const auto x = lmp.gather("x", 3), damage = lmp.gather("c_dmg", 1);
+  const auto x = lmp.gather(positions, 3), damage = lmp.gather("c_dmg", 1);
   const size_t n = damage.size();
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -402,15 +404,16 @@ Snapshot snapshot(LammpsSession &lmp, const std::vector<double> &x0)
 }
 
 // Runs `commands` after gathering the reference positions.
-Snapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, const std::string &commands)
+Snapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, const std::string &commands,
+                          const std::string &positions = "x")
 {
   lmp.run(scene);
   const auto x0 = lmp.gather("x", 3);
   lmp.run(commands);
-  return snapshot(lmp, x0);
+  return snapshot(lmp, x0, positions);
 }
 
-void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::string &what)
+void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::string &what, bool must_break = true)
 {
   ASSERT_EQ(a.x.size(), b.x.size());
   double worst = 0.0;
@@ -422,7 +425,8 @@ void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::s
   int differ = 0;
   for (size_t k = 0; k < a.damage.size(); k++) differ += std::fabs(a.damage[k] - b.damage[k]) > 1e-12;
   EXPECT_EQ(differ, 0) << what << ": points whose damage differs";
-  EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
+  if (must_break)
+    EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
 }
 
 }    // namespace
@@ -451,6 +455,47 @@ TEST(PairPMB, OneAndTwoRanksAgree)
       [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
         expect_same(serial, parallel, 1e-13, "alpha 0.25, " + newton);
       });
+  // Plastic bonds on a block sliding through its periodic x boundary at 250 m/s (0.75 mm = 1.5
+  // spacings in the run): points migrate between the ranks, and all are re-sorted every 10 steps,
+  // so each bond's permanent set must travel with its points' family storage.
+  PDEM::test::compare_one_and_all_ranks(
+      [](LammpsSession &lmp, const std::string &preamble) {
+        return run_and_snapshot(lmp, punched_block(preamble, "yield 3e-4", "p s s"),
+                                "velocity all set 250 NULL NULL units box\ncompute unwrapped all property/atom xu yu zu\n"
+                                "neigh_modify every 10 delay 0 check no\natom_modify sort 10 0.0007\nrun 300",
+                                "c_unwrapped");
+      },
+      [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
+        expect_same(serial, parallel, 1e-13, "yield 3e-4, sliding, " + newton);
+      });
+}
+
+// The permanent sets of plastic bonds live in the force loop's list during a run and are saved to
+// the family storage before atoms move. The block slides through its periodic x boundary at
+// 250 m/s (1.5 spacings in the run): re-neighboured every 10 steps, points wrap and the list is
+// recompiled from the storage each time; that run must equal one that is never re-neighboured
+// (its list compiled once; sliding does not change the bonds' images), to round-off (the
+// tolerance of OneAndTwoRanksAgree). The punch is gentle (5 m/s, strain ~1.5e-3 against
+// s0 = 1e-2) so that its bonds yield without breaking, then pulls back: unloading is where the
+// sets matter.
+TEST(PairPMB, PlasticSetsSurviveReneighbouring)
+{
+  auto punched = [](const std::string &neighbouring, const std::string &coeff = "s0 1e-2 yield 3e-4") {
+    LammpsSession lmp;
+    return run_and_snapshot(lmp, punched_block("newton on", coeff, "p s s"),
+                            "velocity punch set 0 0 -5 units box\nvelocity all set 250 NULL NULL units box\n"
+                            "compute unwrapped all property/atom xu yu zu\n" +
+                                neighbouring + "\nrun 150\nvelocity punch set NULL NULL 5 units box\nrun 150",
+                            "c_unwrapped");
+  };
+  const Snapshot once = punched("neigh_modify every 1000 delay 0 check no");
+  const Snapshot often = punched("neigh_modify every 10 delay 0 check no");
+  expect_same(once, often, 1e-13, "re-neighboured every 10 steps", false);
+  // The sets must matter in this scene: without plasticity the punched zone ends elsewhere.
+  const Snapshot elastic = punched("neigh_modify every 1000 delay 0 check no", "s0 1e-2");
+  double apart = 0.0;
+  for (size_t k = 0; k < once.x.size(); k++) apart = std::max(apart, std::fabs(once.x[k] - elastic.x[k]));
+  EXPECT_GT(apart, 1e-8) << "plastic and elastic bonds must give different runs";
 }
 
 // A run split by write_restart / read_restart continues as the unbroken run: bond states,
@@ -461,11 +506,14 @@ class PairPMBRestart : public ::testing::TestWithParam<std::string> {};
 TEST_P(PairPMBRestart, ContinuesTheRun)
 {
   const std::string extra = GetParam();
-  const std::string file = scratch_path("pmb" + std::to_string(extra.size()) + ".restart");
+  const std::string files = scratch_path("pmb" + std::to_string(extra.size()) + ".*.restart");
   Snapshot straight;
   {
     LammpsSession lmp;
-    straight = run_and_snapshot(lmp, punched_block("newton on", extra), "run 150\nwrite_restart " + file + "\nrun 150");
+    // Written at step 150 inside one 300-step run: the straight run keeps its state in memory,
+    // the restarted one has only what the file carries (the punch rebounds from ~2.5 us on, so
+    // plastic bonds unload after the restart, where their sets matter).
+    straight = run_and_snapshot(lmp, punched_block("newton on", extra), "restart 150 " + files + "\nrun 300");
   }
   // Reference positions of the same atoms (IDs are kept by the restart), from a fresh scene.
   std::vector<double> x0;
@@ -475,13 +523,16 @@ TEST_P(PairPMBRestart, ContinuesTheRun)
     x0 = ref.gather("x", 3);
   }
   LammpsSession lmp;
+  std::string file = files;
+  file.replace(file.find('*'), 1, "150");
   lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve");
   lmp.run("run 150");
   // Atoms come back in another local order, so sums run in another order: round-off only.
   expect_same(straight, snapshot(lmp, x0), 1e-13, "restart " + extra);
 }
 
-INSTANTIATE_TEST_SUITE_P(PairPMB, PairPMBRestart, ::testing::Values(std::string(), std::string("alpha 0.25")));
+INSTANTIATE_TEST_SUITE_P(PairPMB, PairPMBRestart,
+                         ::testing::Values(std::string(), std::string("alpha 0.25"), std::string("s0 2e-3 yield 3e-4")));
 
 // alpha (Silling & Askari 2005; stock peri/pmb): a bond's critical stretch rises by alpha times the
 // compression of its ends' families, from the previous step. A chain A-B-C-D along x (spacing d,
