@@ -10,7 +10,9 @@
    adaptive dt, HDF5 output), and each effect named in the deck but off (zero value): the latter
    must cost what the bare scene costs, within the noise of repeated bare runs.
 5. The paper's full-size brittle cylinder (688,263 points): a few steps measured at full size,
-   projected to its 200 us at dt = 1e-8 s.
+   bonds only and with the case deck, projected to its 200 us at dt = 1e-8 s.
+6. What bounds the bond loop on this machine (tools/bench/bond_loop_floor.cpp, no LAMMPS): the
+   loop with parts of its work removed, a vectorised lattice-row form, the arithmetic alone.
 
 usage: tools/bench_suite.py [--quick] [--doc doc/performance.md] [--skip 1,5]
 """
@@ -47,7 +49,7 @@ def run_deck(text, ranks=1, variables=()):
         sys.exit(f"benchmark deck failed:\n{text}\n{out.stdout[-3000:]}{out.stderr[-3000:]}")
     bonds = re.search(r"built (\d+) bonds", out.stdout)
     mem = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes", out.stdout)
-    seconds, steps, atoms = loops[-1]
+    seconds, steps, atoms = [loop for loop in loops if int(loop[1]) > 0][-1]    # the last run with steps
     return {"step_s": float(seconds) / int(steps), "atoms": int(atoms),
             "bonds": int(bonds.group(1)) if bonds else 0, "mem_mb": float(mem[-1]) if mem else float("nan")}
 
@@ -128,6 +130,33 @@ def impact(steps, **kw):
     return IMPACT.format(**fields)
 
 
+
+
+def bond_loop_floor():
+    """Builds and runs the standalone bond-loop benchmark portably, and with AVX2 where the CPU has it."""
+    src = ROOT / "tools" / "bench" / "bond_loop_floor.cpp"
+    portable = ["-O3", "-fno-math-errno", "-fno-trapping-math", "-fopenmp-simd"]
+    builds = [("portable x86-64 (SSE2)", portable)]
+    if "avx2" in Path("/proc/cpuinfo").read_text():
+        builds.append(("-mavx2 -mfma", portable + ["-mavx2", "-mfma"]))
+    lines = ["| build | kernel | ns per bond |", "|---|---|---|"]
+    header = ""
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, flags in builds:
+            exe = Path(tmp) / "floor"
+            subprocess.run(["c++", "-std=c++17", *flags, str(src), "-o", str(exe)], check=True)
+            out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.splitlines()
+            header = out[0]
+            for line in out[1:]:
+                m = re.match(r"(.+?)\s+([0-9.]+) ns/bond(.*)", line)
+                if m:
+                    lines.append(f"| {name} | {m.group(1).strip()}{m.group(3)} | {m.group(2)} |")
+    return header + ".\n\n" + "\n".join(lines) + (
+        "\n\nThe plugin is built portably (first rows). Removing sqrt and division from the list loop, or "
+        "its scatter to f_j, saves a part; laying partners out along lattice rows lets the compiler "
+        "vectorise, and the arithmetic alone, on data in L1, is the floor of the floating-point units. "
+        "Issue #3's 20x is about 0.018 s/step on section 1's cylinder, 5.5 ns per bond-step with the "
+        "energy tally and everything else in the step.")
 
 
 def main():
@@ -243,9 +272,25 @@ def main():
         total = 200e-6 / 1e-8
         say(f"{r['atoms']} points, {r['bonds']} bonds, 2 ranks: {r['step_s']:.3f} s/step over {steps} steps, "
             f"{r['mem_mb']:.0f} MB on the largest rank. Projected for 200 us at dt = 1e-8 s ({total:.0f} steps, "
-            f"bonds only): {r['step_s'] * total / 3600:.1f} h. The case deck adds the sphere and glass-glass "
-            "contact: its full-size run to 14 us measured 0.72 s/step on 2 ranks, about 4 h for 200 us "
-            "(examples/brittle-cylinder/README.md).")
+            f"bonds only): {r['step_s'] * total / 3600:.1f} h.")
+        say("")
+        # The case deck itself: the sphere, glass-glass contact, alpha 0.25, adaptive dt, HDF5.
+        case = ROOT / "examples" / "brittle-cylinder" / "in.brittle_cylinder"
+        with tempfile.TemporaryDirectory() as tmp:
+            c = run_deck(case.read_text(), ranks=2,
+                         variables=[("speed", 160), ("tmax", f"{steps * 1e-8 + 1e-9:.3g}"), ("outdir", tmp)])
+        say(f"The case deck (`examples/brittle-cylinder/in.brittle_cylinder`, 160 m/s: the sphere, "
+            f"glass-glass contact, alpha 0.25, adaptive dt, HDF5 snapshots; {c['atoms']} atoms): "
+            f"{c['step_s']:.3f} s/step over its first {steps} steps (before the sphere arrives), "
+            f"{c['step_s'] * total / 3600:.1f} h for 200 us at that rate. Later steps cost more as damage "
+            "spreads and contacts form (examples/brittle-cylinder/README.md records the wall time of the "
+            "full-size runs).")
+        say("")
+
+    if 6 not in skip:
+        say("## 6. What bounds the bond loop (`tools/bench/bond_loop_floor.cpp`, 1 core, no LAMMPS)")
+        say("")
+        say(bond_loop_floor())
         say("")
 
     Path(args.doc).write_text("\n".join(page) + "\nReproduce: `tools/bench_suite.py` (about 10 minutes).\n")
