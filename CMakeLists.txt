@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.18)
 project(PDEM VERSION 0.1.0 LANGUAGES CXX)
 
 # PDEM: hybrid peridynamics / DEM styles for stock LAMMPS, loaded with `plugin load`.
@@ -42,6 +42,7 @@ target_link_libraries(pdem_laws INTERFACE Eigen3::Eigen)
 set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/pmb_rows.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_damage_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_fields_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_fragments.cpp
@@ -64,6 +65,10 @@ function(pdem_add_plugin target output host_num_version)
     PDEM_HOST_VERSION_STRING="${LAMMPS_VERSION_STRING}")
   # No FMA contraction: pair forces rely on mirrored evaluations being bitwise opposite.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+  # The lattice-row bond loop vectorises only without errno from sqrt and without trapping
+  # comparisons (neither is used: PD forces never test errno or FP exceptions).
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/pd/pmb_rows.cpp TARGET_DIRECTORY ${target} PROPERTIES
+    COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
   # No link against liblammps: its symbols resolve when LAMMPS dlopens the plugin.
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME "${output}" SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

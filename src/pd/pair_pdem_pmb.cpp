@@ -42,10 +42,15 @@ PairPMB::PairPMB(LAMMPS *lmp) : Pair(lmp)
   manybody_flag = 1;              // a bond's force is not a function of the pair distance alone
   no_virial_fdotr_compute = 1;    // ghost forces are not used, so f.r over ghosts is wrong
   centroidstressflag = CENTROID_SAME;
+  // compute pair pdem/pmb: c_ID[1] = bonds evaluated in lattice rows (summed over ranks).
+  nextra = 1;
+  pvector = new double[nextra];
+  pvector[0] = 0.0;
 }
 
 PairPMB::~PairPMB()
 {
+  delete[] pvector;
   // The bond storage outlives this style (it keeps the families for a later pair style).
   if (auto *storage = dynamic_cast<FixBonds *>(modify->get_fix_by_id(bonds_fix_id)))
     storage->listed_state_saver = nullptr;
@@ -101,20 +106,24 @@ void PairPMB::settings(int narg, char **arg)
   const ArgReader args{error, lmp, "pair_style pdem/pmb"};
   if (narg < 1)
     error->all(FLERR, "Illegal pair_style pdem/pmb command: expected 'pair_style pdem/pmb <horizon> "
-                      "[partial_volume yes|no] [surface_correction yes|no]'");
+                      "[partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no]'");
   if (!utils::is_double(arg[0]) || !(std::stod(arg[0]) > 0.0))
     error->all(FLERR, "pair_style pdem/pmb: the horizon (first argument) must be a positive length, got '{}'",
                arg[0]);
   horizon = std::stod(arg[0]);
   partial_volume = true;
   surface_correction = false;
+  lattice_rows = true;
   for (int iarg = 1; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg], "partial_volume") == 0)
       partial_volume = args.yes_no(narg, arg, iarg);
     else if (strcmp(arg[iarg], "surface_correction") == 0)
       surface_correction = args.yes_no(narg, arg, iarg);
+    else if (strcmp(arg[iarg], "lattice_rows") == 0)
+      lattice_rows = args.yes_no(narg, arg, iarg);
     else
-      error->all(FLERR, "pair_style pdem/pmb: unknown keyword '{}' (known: partial_volume surface_correction)",
+      error->all(FLERR, "pair_style pdem/pmb: unknown keyword '{}' (known: partial_volume surface_correction "
+                        "lattice_rows)",
                  arg[iarg]);
   }
 }
@@ -488,6 +497,155 @@ void PairPMB::compile_bond_list()
   listed_tags.assign(tag, tag + nlocal);
   listed_images.assign(atom->image, atom->image + nlocal);
   list_stale = false;
+  compile_rows();
+}
+
+// Rows of bonds that lattice points share (pd/pmb_rows.h). Points are numbered by atom ID; a bond
+// between two local points belongs to its lower-numbered end. Consecutive points whose bonds have
+// the same offsets and constants (to round-off) form a row; rows shorter than min_row stay in the list.
+void PairPMB::compile_rows()
+{
+  constexpr int min_row = 4;
+  const int nlocal = atom->nlocal;
+  row_bonds = RowBonds();
+  rows_over_limit.clear();
+  rows_active = lattice_rows && !any_plastic && !any_alpha;
+  if (!rows_active) {
+    row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
+    return;
+  }
+  const tagint *tag = atom->tag;
+  row_point.resize(nlocal);
+  std::iota(row_point.begin(), row_point.end(), 0);
+  std::sort(row_point.begin(), row_point.end(), [tag](int a, int b) { return tag[a] < tag[b]; });
+  row_number.assign(nlocal, 0);
+  for (int k = 0; k < nlocal; k++) row_number[row_point[k]] = k;
+
+  // Each point's intact local-local bonds to later points, (offset, listed bond), by offset.
+  std::vector<int> later_first(nlocal + 1, 0);
+  for (int i = 0; i < nlocal; i++)
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      const ListedBond &bond = bond_list[b];
+      if (bond.slot_j == ghost_slot || bond.stiffness_length == 0.0) continue;
+      later_first[std::min(row_number[i], row_number[bond.j]) + 1]++;
+    }
+  for (int k = 0; k < nlocal; k++) later_first[k + 1] += later_first[k];
+  std::vector<std::pair<int, int>> later(later_first[nlocal]);
+  std::vector<int> fill(later_first.begin(), later_first.end() - 1);
+  for (int i = 0; i < nlocal; i++)
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      const ListedBond &bond = bond_list[b];
+      if (bond.slot_j == ghost_slot || bond.stiffness_length == 0.0) continue;
+      const int ki = row_number[i], kj = row_number[bond.j];
+      later[fill[std::min(ki, kj)]++] = {std::abs(kj - ki), b};
+    }
+  for (int k = 0; k < nlocal; k++) std::sort(later.begin() + later_first[k], later.begin() + later_first[k + 1]);
+
+  // Reference lengths come from lattice coordinates, whose differences round differently at
+  // different positions: bonds alike to 1e-12 are the same bond (a row takes its first point's).
+  auto alike = [](double u, double v) { return std::fabs(u - v) <= 1e-12 * std::fabs(u); };
+  auto same_bonds = [&](int a, int b) {
+    const int n = later_first[a + 1] - later_first[a];
+    if (n == 0 || n != later_first[b + 1] - later_first[b]) return false;
+    for (int e = 0; e < n; e++) {
+      const auto &[off_a, bond_a] = later[later_first[a] + e];
+      const auto &[off_b, bond_b] = later[later_first[b] + e];
+      const ListedBond &p = bond_list[bond_a], &q = bond_list[bond_b];
+      if (off_a != off_b || p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length) ||
+          !alike(p.inv_ref_length, q.inv_ref_length))
+        return false;
+    }
+    return true;
+  };
+  std::vector<char> in_row(bond_list.size(), 0);
+  row_of_point.assign(nlocal, -1);
+  for (int k = 0; k < nlocal;) {
+    int length = 1;
+    while (k + length < nlocal && same_bonds(k, k + length)) length++;
+    if (length >= min_row) {
+      Row row;
+      row.start = k, row.length = length;
+      row.first_offset = static_cast<int>(row_bonds.offsets.size());
+      row.noffsets = later_first[k + 1] - later_first[k];
+      row.first_bond = row_bonds.size();
+      for (int e = later_first[k]; e < later_first[k + 1]; e++) {
+        const ListedBond &bond = bond_list[later[e].second];
+        row_bonds.offsets.push_back({later[e].first, bond.stiffness_length, bond.inv_ref_length, bond.crit_stretch});
+      }
+      for (int t = 0; t < length; t++) {
+        row_of_point[k + t] = static_cast<int>(row_bonds.rows.size());
+        for (int e = later_first[k + t]; e < later_first[k + t + 1]; e++) in_row[later[e].second] = 1;
+      }
+      row_bonds.intact.insert(row_bonds.intact.end(), static_cast<size_t>(row.noffsets) * length, 1);
+      row_bonds.rows.push_back(row);
+    }
+    k += length;
+  }
+  rest_first.assign(nlocal + 1, 0);
+  rest_bonds.clear();
+  for (int i = 0; i < nlocal; i++) {
+    rest_first[i] = static_cast<int>(rest_bonds.size());
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++)
+      if (!in_row[b]) rest_bonds.push_back(b);
+  }
+  rest_first[nlocal] = static_cast<int>(rest_bonds.size());
+}
+
+// The row bonds' forces and energy; bonds past s0 are broken through break_bond() as in the list.
+double PairPMB::eval_rows()
+{
+  if (row_bonds.rows.empty()) return 0.0;
+  const int n = static_cast<int>(row_point.size());
+  const double *x = atom->x[0];
+  double *f = atom->f[0];
+  row_coords.resize(3 * static_cast<size_t>(n));
+  row_forces.assign(3 * static_cast<size_t>(n), 0.0);
+  double *X = row_coords.data(), *Y = X + n, *Z = Y + n;
+  double *FX = row_forces.data(), *FY = FX + n, *FZ = FY + n;
+  for (int k = 0; k < n; k++) {
+    const int i = row_point[k];
+    X[k] = x[3 * i], Y[k] = x[3 * i + 1], Z[k] = x[3 * i + 2];
+  }
+  rows_over_limit.clear();
+  const double energy = row_bond_forces(row_bonds, X, Y, Z, FX, FY, FZ, rows_over_limit);
+  for (int k = 0; k < n; k++) {
+    const int i = row_point[k];
+    f[3 * i] += FX[k], f[3 * i + 1] += FY[k], f[3 * i + 2] += FZ[k];
+  }
+  for (const auto &[r, q] : rows_over_limit) {
+    const Row row = row_bonds.rows[r];
+    const RowOffset o = row_bonds.offsets[row.first_offset + q];
+    for (int t = 0; t < row.length; t++) {
+      const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
+      if (!row_bonds.intact[flag]) continue;
+      const int a = row.start + t, c = a + o.offset;
+      const double dx = X[c] - X[a], dy = Y[c] - Y[a], dz = Z[c] - Z[a];
+      const double s = laws::stretch_from_inverse(std::sqrt(dx * dx + dy * dy + dz * dz), o.inv_ref_length);
+      if (!laws::bond_breaks(s, o.crit_stretch)) continue;
+      // The listed bond: under the lower local index of its two ends.
+      const int i = std::min(row_point[a], row_point[c]), j = std::max(row_point[a], row_point[c]);
+      for (int b = first_bond[i]; b < first_bond[i + 1]; b++)
+        if (bond_list[b].j == j) {
+          break_bond(i, bond_list[b]);    // clears the row flag too
+          break;
+        }
+    }
+  }
+  return energy;
+}
+
+// A listed bond between local points i and j broke: its row flag (if it has one) goes too.
+void PairPMB::clear_row_bond(int i, int j)
+{
+  const int lo = std::min(row_number[i], row_number[j]), offset = std::abs(row_number[j] - row_number[i]);
+  const int r = row_of_point[lo];
+  if (r < 0) return;
+  const Row &row = row_bonds.rows[r];
+  for (int q = 0; q < row.noffsets; q++)
+    if (row_bonds.offsets[row.first_offset + q].offset == offset) {
+      row_bonds.intact[row.first_bond + static_cast<long>(q) * row.length + (lo - row.start)] = 0;
+      return;
+    }
 }
 
 // After a reneighbouring that moved no local atom (same IDs in the same slots, no periodic
@@ -633,6 +791,7 @@ void PairPMB::break_bond(int i, ListedBond &bond)
     stiffness_sum[i] -= k_over_xi, intact_bonds[i]--;
     if (bond.slot_j != ghost_slot) stiffness_sum[j] -= k_over_xi, intact_bonds[j]--;
   }
+  if (rows_active && bond.slot_j != ghost_slot) clear_row_bond(i, j);
   bond.stiffness_length = 0.0;
   bond.crit_stretch = unbounded;
   breaks_here++;
@@ -652,7 +811,7 @@ enum class Tally { none, global, per_atom };
 // (communicated to ghosts every step, written to restarts), and a bond breaks when
 // s > s0_ij + min(r_i, r_j) of the previous step. With one material this is stock's rule; keeping
 // each bond's own s0_ij preserves weak interfaces.
-template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
+template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
 {
   constexpr bool ENERGY = TALLY != int(Tally::none);
   constexpr bool PER_ATOM = TALLY == int(Tally::per_atom);
@@ -676,12 +835,17 @@ template <int TALLY, bool PLASTIC, bool ALPHA> void PairPMB::eval()
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
+  if (ROWS) energy_sum += eval_rows();    // after force_before: the virial sees row forces too
+  const int *const first = ROWS ? rest_first.data() : first_bond.data();
+  const int *const rest = rest_bonds.data();
+
   for (int i = 0; i < nlocal; i++) {
-    const int end = first_bond[i + 1];
-    if (first_bond[i] == end) continue;
+    const int end = first[i + 1];
+    if (first[i] == end) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    for (int b = first_bond[i]; b < end; b++) {
+    for (int q = first[i]; q < end; q++) {
+      const int b = ROWS ? rest[q] : q;
       ListedBond &bond = list[b];
       const int j = bond.j;
       const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi, dz = x[3 * j + 2] - zi;
@@ -835,19 +999,24 @@ void PairPMB::compute(int eflag, int vflag)
   }
 
   if (any_alpha && update->setupflag) raises_for_setup();
+  pvector[0] = rows_active ? static_cast<double>(row_bonds.size()) : 0.0;
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
       : (eflag_either || vflag_either)          ? int(Tally::global)
                                                 : int(Tally::none);
   using Kernel = void (PairPMB::*)();
   static constexpr Kernel kernels[3][4] = {
-      {&PairPMB::eval<int(Tally::none), false, false>, &PairPMB::eval<int(Tally::none), true, false>,
-       &PairPMB::eval<int(Tally::none), false, true>, &PairPMB::eval<int(Tally::none), true, true>},
-      {&PairPMB::eval<int(Tally::global), false, false>, &PairPMB::eval<int(Tally::global), true, false>,
-       &PairPMB::eval<int(Tally::global), false, true>, &PairPMB::eval<int(Tally::global), true, true>},
-      {&PairPMB::eval<int(Tally::per_atom), false, false>, &PairPMB::eval<int(Tally::per_atom), true, false>,
-       &PairPMB::eval<int(Tally::per_atom), false, true>, &PairPMB::eval<int(Tally::per_atom), true, true>}};
-  (this->*kernels[tally][(any_plastic ? 1 : 0) + (any_alpha ? 2 : 0)])();
+      {&PairPMB::eval<int(Tally::none), false, false, false>, &PairPMB::eval<int(Tally::none), true, false, false>,
+       &PairPMB::eval<int(Tally::none), false, true, false>, &PairPMB::eval<int(Tally::none), true, true, false>},
+      {&PairPMB::eval<int(Tally::global), false, false, false>, &PairPMB::eval<int(Tally::global), true, false, false>,
+       &PairPMB::eval<int(Tally::global), false, true, false>, &PairPMB::eval<int(Tally::global), true, true, false>},
+      {&PairPMB::eval<int(Tally::per_atom), false, false, false>,
+       &PairPMB::eval<int(Tally::per_atom), true, false, false>,
+       &PairPMB::eval<int(Tally::per_atom), false, true, false>, &PairPMB::eval<int(Tally::per_atom), true, true, false>}};
+  // Rows are compiled only for elastic bonds without alpha (rows_active); per-atom tallies use the list.
+  if (rows_active && tally == int(Tally::none)) eval<int(Tally::none), false, false, true>();
+  else if (rows_active && tally == int(Tally::global)) eval<int(Tally::global), false, false, true>();
+  else (this->*kernels[tally][(any_plastic ? 1 : 0) + (any_alpha ? 2 : 0)])();
 }
 
 // The bond loop of eval() without its side effects: forces as the next evaluation at these positions
@@ -922,21 +1091,22 @@ double PairPMB::stable_time_step()
 void PairPMB::write_restart_settings(FILE *fp)
 {
   fwrite(&horizon, sizeof(double), 1, fp);
-  int flags[2] = {partial_volume ? 1 : 0, surface_correction ? 1 : 0};
-  fwrite(flags, sizeof(int), 2, fp);
+  int flags[3] = {partial_volume ? 1 : 0, surface_correction ? 1 : 0, lattice_rows ? 1 : 0};
+  fwrite(flags, sizeof(int), 3, fp);
 }
 
 void PairPMB::read_restart_settings(FILE *fp)
 {
-  int flags[2] = {1, 0};
+  int flags[3] = {1, 0, 1};
   if (comm->me == 0) {
     utils::sfread(FLERR, &horizon, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, flags, sizeof(int), 2, fp, nullptr, error);
+    utils::sfread(FLERR, flags, sizeof(int), 3, fp, nullptr, error);
   }
   MPI_Bcast(&horizon, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(flags, 2, MPI_INT, 0, world);
+  MPI_Bcast(flags, 3, MPI_INT, 0, world);
   partial_volume = flags[0] != 0;
   surface_correction = flags[1] != 0;
+  lattice_rows = flags[2] != 0;
 }
 
 void PairPMB::write_restart(FILE *fp)

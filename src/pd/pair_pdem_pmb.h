@@ -5,6 +5,7 @@
 #define PDEM_PAIR_PMB_H
 
 #include "pair.h"
+#include "pd/pmb_rows.h"
 
 #include <cstdint>
 #include <functional>
@@ -108,6 +109,22 @@ class PairPMB : public LAMMPS_NS::Pair {
   bool plastic_sets_unsaved = false;
   void save_plastic_sets();
   std::vector<int> first_bond;                  // CSR offsets into bond_list, per local atom
+  // Lattice rows (pd/pmb_rows.h), for the force-only and global-energy steps of elastic bonds
+  // without alpha: the listed bonds between two local points that fit a row are evaluated there,
+  // the others (rest_bonds) by the general loop. bond_list stays complete: per-atom tallies,
+  // plasticity, alpha and computes use it, and a bond that breaks in either place breaks in both.
+  bool lattice_rows = true;       // pair_style keyword
+  bool rows_active = false;
+  RowBonds row_bonds;
+  std::vector<int> row_point;       // row numbering (atom-ID order) -> local atom
+  std::vector<int> row_number;      // local atom -> row numbering
+  std::vector<int> row_of_point;    // row numbering -> the row whose bonds start there, or -1
+  std::vector<int> rest_first, rest_bonds;    // per local atom: its listed bonds outside rows
+  std::vector<double> row_coords, row_forces;  // x | y | z blocks in row numbering
+  std::vector<std::pair<int, int>> rows_over_limit;
+  void compile_rows();
+  double eval_rows();
+  void clear_row_bond(int i, int j);
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
   std::vector<LAMMPS_NS::imageint> listed_images;
   bool list_stale = true;
@@ -134,7 +151,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   double lattice_spacing_max() const;
   void break_bond(int i, ListedBond &bond);
   double partial_volume_of(int i, int j, double ref_length) const;    // beta of bond i-j
-  template <int TALLY, bool PLASTIC, bool ALPHA> void eval();
+  template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void eval();
 };
 
 }    // namespace PDEM

@@ -1,0 +1,46 @@
+// Lattice rows of PMB bonds: the bond loop for points created on a lattice, without LAMMPS.
+//
+// Points are numbered in atom-ID order (the order create_atoms makes them: along lattice rows).
+// A row is a run of consecutive points whose bonds to later points have the same index offsets and
+// the same constants (interior points of a lattice row, for one material); its bonds are
+// evaluated one offset at a time over the whole row, on coordinates kept in separate contiguous
+// arrays, so that partners are contiguous too and the compiler vectorises the loop. Bonds that do
+// not fit a row (surfaces, other materials, partners on other ranks) stay in the general list.
+// The physics of one bond is that of laws/pmb.h: f = k/xi s / r along the bond, w = 1/2 k s^2.
+#ifndef PDEM_PD_PMB_ROWS_H
+#define PDEM_PD_PMB_ROWS_H
+
+#include <cstdint>
+#include <vector>
+
+namespace PDEM {
+
+struct RowOffset {
+  int offset;                  // partner = point + offset (> 0), in row numbering
+  double stiffness_length;     // c beta V_i V_j xi (as ListedBond)
+  double inv_ref_length;       // 1/xi
+  double crit_stretch;         // s0: the bond breaks when s > s0 (the test of the general loop)
+};
+
+struct Row {
+  int start, length;           // points start .. start + length - 1
+  int first_offset, noffsets;  // into the offsets table
+  long first_bond;             // this row's intact flags: first_bond + o * length + t
+};
+
+struct RowBonds {
+  std::vector<Row> rows;
+  std::vector<RowOffset> offsets;
+  std::vector<std::uint8_t> intact;    // per row bond: 1 until it breaks
+  long size() const { return static_cast<long>(intact.size()); }
+};
+
+// Forces of every intact row bond: adds to (fx, fy, fz) (row numbering, both ends) and returns
+// the sum of 1/2 k s^2 over them. A bond stretched past s0 gets no force and is reported in
+// `over_limit` as (row, offset index) for the caller to break (it stays flagged intact here).
+double row_bond_forces(const RowBonds &bonds, const double *x, const double *y, const double *z, double *fx,
+                       double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit);
+
+}    // namespace PDEM
+
+#endif
