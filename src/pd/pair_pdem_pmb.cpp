@@ -576,10 +576,18 @@ void PairPMB::compile_rows()
         row_of_point[k + t] = static_cast<int>(row_bonds.rows.size());
         for (int e = later_first[k + t]; e < later_first[k + t + 1]; e++) in_row[later[e].second] = 1;
       }
-      row_bonds.intact.insert(row_bonds.intact.end(), static_cast<size_t>(row.noffsets) * length, 1);
+      row_bonds.intact.insert(row_bonds.intact.end(), static_cast<size_t>(row.noffsets) * length, 1.0);
       row_bonds.rows.push_back(row);
     }
     k += length;
+  }
+  // Rows pay off when they carry most bonds: otherwise (a body broken into pieces, atoms not in
+  // lattice order) the list alone is faster than rows plus a list reached through an index.
+  if (2 * row_bonds.size() < later_first[nlocal]) {
+    rows_active = false;
+    row_bonds = RowBonds();
+    row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
+    return;
   }
   rest_first.assign(nlocal + 1, 0);
   rest_bonds.clear();
@@ -617,7 +625,7 @@ double PairPMB::eval_rows()
     const RowOffset o = row_bonds.offsets[row.first_offset + q];
     for (int t = 0; t < row.length; t++) {
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
-      if (!row_bonds.intact[flag]) continue;
+      if (row_bonds.intact[flag] == 0.0) continue;
       const int a = row.start + t, c = a + o.offset;
       const double dx = X[c] - X[a], dy = Y[c] - Y[a], dz = Z[c] - Z[a];
       const double s = laws::stretch_from_inverse(std::sqrt(dx * dx + dy * dy + dz * dz), o.inv_ref_length);
@@ -643,7 +651,7 @@ void PairPMB::clear_row_bond(int i, int j)
   const Row &row = row_bonds.rows[r];
   for (int q = 0; q < row.noffsets; q++)
     if (row_bonds.offsets[row.first_offset + q].offset == offset) {
-      row_bonds.intact[row.first_bond + static_cast<long>(q) * row.length + (lo - row.start)] = 0;
+      row_bonds.intact[row.first_bond + static_cast<long>(q) * row.length + (lo - row.start)] = 0.0;
       return;
     }
 }

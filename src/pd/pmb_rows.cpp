@@ -13,7 +13,7 @@ namespace {
 double sweep_offset(
     int n, const RowOffset &o, const double *__restrict xi, const double *__restrict yi, const double *__restrict zi,
     const double *__restrict xj, const double *__restrict yj, const double *__restrict zj,
-    const std::uint8_t *__restrict intact, double *__restrict ax, double *__restrict ay, double *__restrict az,
+    const double *__restrict intact, double *__restrict ax, double *__restrict ay, double *__restrict az,
     double *__restrict fxj, double *__restrict fyj, double *__restrict fzj, double &lost_out)
 {
   const double k_over_xi = o.stiffness_length * o.inv_ref_length, inv = o.inv_ref_length, s0 = o.crit_stretch;

@@ -31,7 +31,7 @@ struct Row {
 struct RowBonds {
   std::vector<Row> rows;
   std::vector<RowOffset> offsets;
-  std::vector<std::uint8_t> intact;    // per row bond: 1 until it breaks
+  std::vector<double> intact;    // per row bond: 1 until it breaks, then 0 (a factor of its force)
   long size() const { return static_cast<long>(intact.size()); }
 };
 
