@@ -67,7 +67,7 @@ set group all volume 1.25e-10
 set group all mass 2.75e-7
 pair_style pdem/pmb 0.0015001 partial_volume no
 pair_coeff 1 1 E 22.35e9 rho 2200 s0 5e-4
-velocity all create 1e17 482 dist gaussian units box
+velocity all create 1e13 482 dist gaussian
 fix nve all nve
 timestep 1e-8
 thermo 1000
@@ -212,7 +212,9 @@ def main():
             say(f"| {r['atoms']} | {r['bonds']} | {r['step_s']:.4f} | {1e9 * r['step_s'] / r['atoms']:.0f} | "
                 f"{1e9 * r['step_s'] / r['bonds']:.2f} |")
         say("")
-        say("Flat ns per point-step means the cost is linear in the points (surface points have smaller "
+        say("The cubes start from small random velocities (1e13 K: about 0.02 m/s, strains far below s0, so "
+            "nothing breaks and every bond is evaluated). "
+            "Flat ns per point-step means the cost is linear in the points (surface points have smaller "
             "families, so small cubes are slightly cheaper per point).")
         say("")
 
