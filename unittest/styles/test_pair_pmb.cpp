@@ -608,6 +608,8 @@ TEST(PairPMB, BadInputGivesClearErrors)
       {"pair_style pdem/pmb 0.003 colour red", "unknown keyword 'colour'"},
       {"pair_style pdem/pmb 0.003\npair_coeff 1 1 " + good + " alpha -0.1", "keyword alpha expects a number >= 0"},
       {"pair_style pdem/pmb 0.003 surface_correction maybe", "keyword surface_correction expects yes or no"},
+      {"pair_style pdem/pmb 0.003 lattice_rows maybe", "keyword lattice_rows expects yes or no"},
+      {"pair_style pdem/pmb 0.003 lattice_rows", "keyword lattice_rows needs a value"},
       {"pair_coeff 1 1 E abc rho 2200 s0 1e-3", "keyword E expects a number (Young's modulus, Pa), got 'abc'"},
       {"pair_coeff 1 1 E -1 rho 2200 s0 1e-3", "keyword E expects a positive number"},
       {"pair_coeff 1 1 E 1e9 rho 0 s0 1e-3", "keyword rho expects a positive number"},
