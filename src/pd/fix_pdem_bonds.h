@@ -31,8 +31,8 @@ class FixBonds : public FixPerAtomRecords {
   void setup_pre_exchange() override { save_listed_state(); }
   void pre_exchange() override { save_listed_state(); }
   void min_pre_exchange() override { save_listed_state(); }
-  void post_run() override { save_listed_state(); }
-  std::function<void()> listed_state_saver;
+  void post_run() override { save_listed_state(true); }
+  std::function<void(bool run_end)> listed_state_saver;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -76,9 +76,9 @@ class FixBonds : public FixPerAtomRecords {
 
  private:
   int nmax_local = 0;
-  void save_listed_state()
+  void save_listed_state(bool run_end = false)
   {
-    if (listed_state_saver) listed_state_saver();
+    if (listed_state_saver) listed_state_saver(run_end);
   }
   void grow_bond_arrays(int nrows);
   int values_per_atom(int n) const { return 5 + n * (has_plastic_set ? 4 : 3); }

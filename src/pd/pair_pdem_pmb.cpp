@@ -273,7 +273,15 @@ void PairPMB::init_style()
   if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(bonds_fix_id) + " all PDEM/BONDS"));
   if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", bonds_fix_id);
   if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
-  bonds->listed_state_saver = [this]() { save_plastic_sets(); };
+  bonds->listed_state_saver = [this](bool run_end) {
+    save_plastic_sets();
+    // alpha: where the points were at the run's last evaluation (x does not change after it), for
+    // raises_for_setup() of the next run.
+    if (run_end && any_alpha) {
+      last_eval_tags.assign(atom->tag, atom->tag + atom->nlocal);
+      last_eval_x.assign(atom->x[0], atom->x[0] + 3 * atom->nlocal);
+    }
+  };
 
   // Ghosts must reach every partner of a local point until the next reneighbouring: the longest
   // intact bond plus the skin (each of two atoms may move skin/2 before a rebuild is forced).
@@ -507,13 +515,14 @@ void PairPMB::compile_rows()
 {
   constexpr int min_row = 4;
   const int nlocal = atom->nlocal;
-  row_bonds = RowBonds();
   rows_over_limit.clear();
-  rows_active = lattice_rows && !any_plastic && !any_alpha;
-  if (!rows_active) {
+  auto no_rows = [this]() {
+    rows_active = false;
+    row_bonds = RowBonds();
     row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
-    return;
-  }
+  };
+  no_rows();
+  if (!lattice_rows || any_plastic || any_alpha) return;
   const tagint *tag = atom->tag;
   row_point.resize(nlocal);
   std::iota(row_point.begin(), row_point.end(), 0);
@@ -583,12 +592,8 @@ void PairPMB::compile_rows()
   }
   // Rows pay off when they carry most bonds: otherwise (a body broken into pieces, atoms not in
   // lattice order) the list alone is faster than rows plus a list reached through an index.
-  if (2 * row_bonds.size() < later_first[nlocal]) {
-    rows_active = false;
-    row_bonds = RowBonds();
-    row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
-    return;
-  }
+  if (2 * row_bonds.size() < later_first[nlocal]) return no_rows();
+  rows_active = true;
   rest_first.assign(nlocal + 1, 0);
   rest_bonds.clear();
   for (int i = 0; i < nlocal; i++) {
@@ -925,8 +930,6 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   // A point without intact bonds keeps no limit (nothing is left to break).
   if (ALPHA) {
     for (int i = 0; i < nlocal; i++) point_s0[i] = s0_next[i] > -HUGE_VAL ? s0_next[i] : HUGE_VAL;
-    last_eval_tags.assign(atom->tag, atom->tag + nlocal);
-    last_eval_x.assign(x, x + 3 * nlocal);
   }
   if (!ENERGY) return;
   if (eflag_global) eng_vdwl += energy_sum;
