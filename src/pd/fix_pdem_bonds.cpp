@@ -180,11 +180,13 @@ int FixBonds::find_partner(int i, tagint partner_tag) const
   return (it != end && *it == partner_tag) ? static_cast<int>(it - begin) : -1;
 }
 
-double FixBonds::memory_usage()
+double FixBonds::memory_usage() { return bytes_for_points(nmax_local); }
+
+double FixBonds::bytes_for_points(int npoints) const
 {
   const double per_bond = sizeof(tagint) + sizeof(double) + sizeof(unsigned char) +
       (has_plastic_set ? sizeof(double) : 0.0);
-  return (double) nmax_local * (sizeof(int) + sizeof(tagint) + 2.0 * sizeof(double) + max_partners * per_bond);
+  return (double) npoints * (sizeof(int) + sizeof(tagint) + 3.0 * sizeof(double) + max_partners * per_bond);
 }
 
 }    // namespace PDEM

@@ -44,6 +44,9 @@ class FixBonds : public FixPerAtomRecords {
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;
+  // Bytes the families of `npoints` points take (memory_usage() counts every allocated slot:
+  // LAMMPS grows per-atom arrays in large chunks, so for a small body most of them are unused).
+  double bytes_for_points(int npoints) const;
 
   // Index of `partner_tag` in the family of local atom i, or -1 (families are sorted by tag).
   int find_partner(int i, LAMMPS_NS::tagint partner_tag) const;

@@ -426,9 +426,8 @@ void PairPMB::build_families()
   bigint nb_local = 0, nb = 0;
   for (int i = 0; i < nlocal; i++) nb_local += bonds->npartner[i];
   MPI_Allreduce(&nb_local, &nb, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  // Memory the bonds take: family storage (both ends) plus the force loop's list.
-  double bytes_local = bonds->memory_usage() + bond_list.capacity() * sizeof(ListedBond) +
-      first_bond.capacity() * sizeof(int), bytes = 0.0;
+  // Memory the bonds take: family storage of the local points (both ends) plus the force loop's list.
+  double bytes_local = bonds->bytes_for_points(nlocal) + bond_list_bytes(), bytes = 0.0;
   MPI_Allreduce(&bytes_local, &bytes, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0)
     utils::logmesg(lmp, "pair pdem/pmb: built {} bonds ({} per point at most), horizon {:.6g}; bond memory "
@@ -605,7 +604,7 @@ void PairPMB::compile_rows()
 }
 
 // The row bonds' forces and energy; bonds past s0 are broken through break_bond() as in the list.
-double PairPMB::eval_rows()
+double PairPMB::eval_rows(bool with_energy)
 {
   if (row_bonds.rows.empty()) return 0.0;
   const int n = static_cast<int>(row_point.size());
@@ -620,7 +619,7 @@ double PairPMB::eval_rows()
     X[k] = x[3 * i], Y[k] = x[3 * i + 1], Z[k] = x[3 * i + 2];
   }
   rows_over_limit.clear();
-  const double energy = row_bond_forces(row_bonds, X, Y, Z, FX, FY, FZ, rows_over_limit);
+  const double energy = row_bond_forces(row_bonds, X, Y, Z, FX, FY, FZ, rows_over_limit, with_energy);
   for (int k = 0; k < n; k++) {
     const int i = row_point[k];
     f[3 * i] += FX[k], f[3 * i + 1] += FY[k], f[3 * i + 2] += FZ[k];
@@ -848,7 +847,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
-  if (ROWS) energy_sum += eval_rows();    // after force_before: the virial sees row forces too
+  if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global);    // after force_before: the virial sees row forces too
   const int *const first = ROWS ? rest_first.data() : first_bond.data();
   const int *const rest = rest_bonds.data();
 
@@ -1159,11 +1158,16 @@ void PairPMB::read_restart(FILE *fp)
     }
 }
 
-double PairPMB::memory_usage()
+double PairPMB::memory_usage() { return Pair::memory_usage() + bond_list_bytes(); }
+
+// The force loop's list with its lattice rows and per-point bookkeeping (the families are FixBonds').
+double PairPMB::bond_list_bytes() const
 {
-  return Pair::memory_usage() + bond_list.capacity() * sizeof(ListedBond) +
-      first_bond.capacity() * sizeof(int) + listed_tags.capacity() * sizeof(tagint) +
-      listed_images.capacity() * sizeof(imageint);
+  const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
+  return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
+      bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
+      bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
+      bytes(row_coords) + bytes(row_forces);
 }
 
 int PairPMB::pack_forward_comm(int n, int *list, double *buf, int, int *)

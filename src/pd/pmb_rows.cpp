@@ -9,7 +9,9 @@ namespace {
 // One offset of one row: point t of the row and its partner t + offset. The forces on the row's
 // own points go to a separate accumulator (a) so that the partner updates of small offsets do not
 // alias them; the pointers are restrict parameters so that the compiler vectorises without
-// run-time overlap checks. Returns sum 1/2 k s^2; `lost` counts intact bonds past s0.
+// run-time overlap checks. Returns sum 1/2 k s^2 (0 without WITH_ENERGY: most steps need no
+// energy, and its tally is 5% of the loop); `lost` counts intact bonds past s0.
+template <bool WITH_ENERGY>
 double sweep_offset(
     int n, const RowOffset &o, const double *__restrict xi, const double *__restrict yi, const double *__restrict zi,
     const double *__restrict xj, const double *__restrict yj, const double *__restrict zj,
@@ -27,7 +29,7 @@ double sweep_offset(
     const double live = s > s0 ? 0.0 : was;
     lost += was - live;
     const double fr = live * (k_over_xi * s) / rr;
-    sum_s2 += live * (s * s);
+    if (WITH_ENERGY) sum_s2 += live * (s * s);
     ax[t] += fr * dx;
     ay[t] += fr * dy;
     az[t] += fr * dz;
@@ -42,8 +44,9 @@ double sweep_offset(
 }    // namespace
 
 double row_bond_forces(const RowBonds &bonds, const double *x, const double *y, const double *z, double *fx,
-                       double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit)
+                       double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit, bool with_energy)
 {
+  const auto sweep = with_energy ? &sweep_offset<true> : &sweep_offset<false>;
   double energy = 0.0;
   std::vector<double> own(3 * 64);
   for (int r = 0; r < static_cast<int>(bonds.rows.size()); r++) {
@@ -56,7 +59,7 @@ double row_bond_forces(const RowBonds &bonds, const double *x, const double *y, 
       const RowOffset &o = bonds.offsets[row.first_offset + q];
       const int j0 = i0 + o.offset;
       double lost = 0.0;
-      energy += sweep_offset(n, o, x + i0, y + i0, z + i0, x + j0, y + j0, z + j0,
+      energy += sweep(n, o, x + i0, y + i0, z + i0, x + j0, y + j0, z + j0,
                              bonds.intact.data() + row.first_bond + static_cast<long>(q) * n, ax, ay, az, fx + j0,
                              fy + j0, fz + j0, lost);
       if (lost > 0.0) over_limit.emplace_back(r, q);

@@ -36,10 +36,10 @@ struct RowBonds {
 };
 
 // Forces of every intact row bond: adds to (fx, fy, fz) (row numbering, both ends) and returns
-// the sum of 1/2 k s^2 over them. A bond stretched past s0 gets no force and is reported in
+// the sum of 1/2 k s^2 over them (0 unless with_energy). A bond stretched past s0 gets no force and is reported in
 // `over_limit` as (row, offset index) for the caller to break (it stays flagged intact here).
 double row_bond_forces(const RowBonds &bonds, const double *x, const double *y, const double *z, double *fx,
-                       double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit);
+                       double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit, bool with_energy);
 
 }    // namespace PDEM
 
