@@ -66,9 +66,10 @@ function(pdem_add_plugin target output host_num_version)
   # No FMA contraction: pair forces rely on mirrored evaluations being bitwise opposite.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
   # The lattice-row bond loop vectorises only without errno from sqrt and without trapping
-  # comparisons (neither is used: PD forces never test errno or FP exceptions).
+  # comparisons (neither is used: PD forces never test errno or FP exceptions). Its AVX2 copy
+  # contracts to FMA: row bonds are evaluated once for both ends (see pmb_rows.cpp).
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/pd/pmb_rows.cpp TARGET_DIRECTORY ${target} PROPERTIES
-    COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
+    COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd;-ffp-contract=fast")
   # No link against liblammps: its symbols resolve when LAMMPS dlopens the plugin.
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME "${output}" SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

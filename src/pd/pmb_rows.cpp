@@ -1,6 +1,7 @@
 #include "pd/pmb_rows.h"
 
 #include <cmath>
+#include <cstdlib>
 
 namespace PDEM {
 
@@ -11,12 +12,15 @@ namespace {
 // alias them; the pointers are restrict parameters so that the compiler vectorises without
 // run-time overlap checks. Returns sum 1/2 k s^2 (0 without WITH_ENERGY: most steps need no
 // energy, and its tally is 5% of the loop); `lost` counts intact bonds past s0.
+// Always inlined into the entry points below, which compile it for different instruction sets.
+#define PDEM_SWEEP_ARGS                                                                                       \
+  int n, const RowOffset &o, const double *__restrict xi, const double *__restrict yi,                        \
+      const double *__restrict zi, const double *__restrict xj, const double *__restrict yj,                 \
+      const double *__restrict zj, const double *__restrict intact, double *__restrict ax,                   \
+      double *__restrict ay, double *__restrict az, double *__restrict fxj, double *__restrict fyj,          \
+      double *__restrict fzj, double &lost_out
 template <bool WITH_ENERGY>
-double sweep_offset(
-    int n, const RowOffset &o, const double *__restrict xi, const double *__restrict yi, const double *__restrict zi,
-    const double *__restrict xj, const double *__restrict yj, const double *__restrict zj,
-    const double *__restrict intact, double *__restrict ax, double *__restrict ay, double *__restrict az,
-    double *__restrict fxj, double *__restrict fyj, double *__restrict fzj, double &lost_out)
+[[gnu::always_inline]] inline double sweep_offset(PDEM_SWEEP_ARGS)
 {
   const double k_over_xi = o.stiffness_length * o.inv_ref_length, inv = o.inv_ref_length, s0 = o.crit_stretch;
   double sum_s2 = 0.0, lost = 0.0;
@@ -40,13 +44,55 @@ double sweep_offset(
   lost_out += lost;
   return 0.5 * o.stiffness_length * sum_s2;
 }
+#define PDEM_SWEEP_PASS n, o, xi, yi, zi, xj, yj, zj, intact, ax, ay, az, fxj, fyj, fzj, lost_out
+
+// The portable build (SSE2 on x86-64).
+template <bool WITH_ENERGY>
+double sweep_portable(PDEM_SWEEP_ARGS)
+{
+  return sweep_offset<WITH_ENERGY>(PDEM_SWEEP_PASS);
+}
+
+using Sweep = double (*)(PDEM_SWEEP_ARGS);
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// The same loop for CPUs with AVX2 and FMA, chosen at run time. FMA is what pays: on the
+// development machine (AMD Zen 1) the row loop of tools/bench/bond_loop_floor.cpp takes 7.0 ns
+// per bond in SSE2, 5.6 with AVX2 alone and 4.2 with AVX2 + FMA. This file is built with
+// -ffp-contract=fast: each bond's force is used once, with opposite signs at its two ends, so the
+// contracted arithmetic keeps momentum to round-off (bonds evaluated from both sides, to ghosts,
+// stay in the general list, which is built without contraction).
+template <bool WITH_ENERGY>
+__attribute__((target("avx2,fma"))) double sweep_avx2_fma(PDEM_SWEEP_ARGS)
+{
+  return sweep_offset<WITH_ENERGY>(PDEM_SWEEP_PASS);
+}
+
+bool use_avx2_fma()
+{
+  // PDEM_ROWS_PORTABLE=1 keeps the portable loop (same-machine A/B timing, bitwise comparisons).
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+      !std::getenv("PDEM_ROWS_PORTABLE");
+  return yes;
+}
+
+Sweep pick_sweep(bool with_energy)
+{
+  if (use_avx2_fma()) return with_energy ? &sweep_avx2_fma<true> : &sweep_avx2_fma<false>;
+  return with_energy ? &sweep_portable<true> : &sweep_portable<false>;
+}
+#else
+Sweep pick_sweep(bool with_energy) { return with_energy ? &sweep_portable<true> : &sweep_portable<false>; }
+#endif
+#undef PDEM_SWEEP_ARGS
+#undef PDEM_SWEEP_PASS
 
 }    // namespace
 
 double row_bond_forces(const RowBonds &bonds, const double *x, const double *y, const double *z, double *fx,
                        double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit, bool with_energy)
 {
-  const auto sweep = with_energy ? &sweep_offset<true> : &sweep_offset<false>;
+  const Sweep sweep = pick_sweep(with_energy);
   double energy = 0.0;
   std::vector<double> own(3 * 64);
   for (int r = 0; r < static_cast<int>(bonds.rows.size()); r++) {
