@@ -521,8 +521,10 @@ void PairPMB::compile_rows()
     row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
   };
   no_rows();
-  if (!lattice_rows || any_plastic || any_alpha) return;
+  if (!lattice_rows || any_plastic) return;
   const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  row_bonds.any_alpha = any_alpha;
   row_point.resize(nlocal);
   std::iota(row_point.begin(), row_point.end(), 0);
   std::sort(row_point.begin(), row_point.end(), [tag](int a, int b) { return tag[a] < tag[b]; });
@@ -552,6 +554,10 @@ void PairPMB::compile_rows()
   // Reference lengths come from lattice coordinates, whose differences round differently at
   // different positions: bonds alike to 1e-12 are the same bond (a row takes its first point's).
   auto alike = [](double u, double v) { return std::fabs(u - v) <= 1e-12 * std::fabs(u); };
+  // alpha of the bond from point k (row numbering) to point k + offset.
+  auto bond_alpha = [&](int k, int offset) {
+    return any_alpha ? alpha[type[row_point[k]]][type[row_point[k + offset]]] : 0.0;
+  };
   auto same_bonds = [&](int a, int b) {
     const int n = later_first[a + 1] - later_first[a];
     if (n == 0 || n != later_first[b + 1] - later_first[b]) return false;
@@ -560,7 +566,7 @@ void PairPMB::compile_rows()
       const auto &[off_b, bond_b] = later[later_first[b] + e];
       const ListedBond &p = bond_list[bond_a], &q = bond_list[bond_b];
       if (off_a != off_b || p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length) ||
-          !alike(p.inv_ref_length, q.inv_ref_length))
+          !alike(p.inv_ref_length, q.inv_ref_length) || bond_alpha(a, off_a) != bond_alpha(b, off_b))
         return false;
     }
     return true;
@@ -578,7 +584,8 @@ void PairPMB::compile_rows()
       row.first_bond = row_bonds.size();
       for (int e = later_first[k]; e < later_first[k + 1]; e++) {
         const ListedBond &bond = bond_list[later[e].second];
-        row_bonds.offsets.push_back({later[e].first, bond.stiffness_length, bond.inv_ref_length, bond.crit_stretch});
+        row_bonds.offsets.push_back({later[e].first, bond.stiffness_length, bond.inv_ref_length, bond.crit_stretch,
+                                     bond_alpha(k, later[e].first)});
       }
       for (int t = 0; t < length; t++) {
         row_of_point[k + t] = static_cast<int>(row_bonds.rows.size());
@@ -603,14 +610,16 @@ void PairPMB::compile_rows()
   rest_first[nlocal] = static_cast<int>(rest_bonds.size());
 }
 
-// The row bonds' forces and energy; bonds past s0 are broken through break_bond() as in the list.
+// The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
+// past their limit are broken through break_bond() as in the list.
 double PairPMB::eval_rows(bool with_energy)
 {
   if (row_bonds.rows.empty()) return 0.0;
   const int n = static_cast<int>(row_point.size());
   const double *x = atom->x[0];
   double *f = atom->f[0];
-  row_coords.resize(3 * static_cast<size_t>(n));
+  const int blocks = row_bonds.any_alpha ? 5 : 3;
+  row_coords.resize(blocks * static_cast<size_t>(n));
   row_forces.assign(3 * static_cast<size_t>(n), 0.0);
   double *X = row_coords.data(), *Y = X + n, *Z = Y + n;
   double *FX = row_forces.data(), *FY = FX + n, *FZ = FY + n;
@@ -618,27 +627,32 @@ double PairPMB::eval_rows(bool with_energy)
     const int i = row_point[k];
     X[k] = x[3 * i], Y[k] = x[3 * i + 1], Z[k] = x[3 * i + 2];
   }
+  RowPoints points{X, Y, Z, FX, FY, FZ};
+  if (row_bonds.any_alpha) {
+    double *raise = Z + n, *raise_next = raise + n;
+    for (int k = 0; k < n; k++) raise[k] = atom->s0[row_point[k]], raise_next[k] = -HUGE_VAL;
+    points.raise = raise, points.raise_next = raise_next;
+  }
   rows_over_limit.clear();
-  const double energy = row_bond_forces(row_bonds, X, Y, Z, FX, FY, FZ, rows_over_limit, with_energy);
+  const double energy = row_bond_forces(row_bonds, points, rows_over_limit, with_energy);
   for (int k = 0; k < n; k++) {
     const int i = row_point[k];
     f[3 * i] += FX[k], f[3 * i + 1] += FY[k], f[3 * i + 2] += FZ[k];
   }
+  if (row_bonds.any_alpha)
+    for (int k = 0; k < n; k++) s0_next[row_point[k]] = std::max(s0_next[row_point[k]], points.raise_next[k]);
   for (const auto &[r, q] : rows_over_limit) {
     const Row row = row_bonds.rows[r];
     const RowOffset o = row_bonds.offsets[row.first_offset + q];
     for (int t = 0; t < row.length; t++) {
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
-      if (row_bonds.intact[flag] == 0.0) continue;
+      if (row_bonds.intact[flag] != 0.0) continue;
+      // The listed bond: under the lower local index of its two ends; broken now unless it was before.
       const int a = row.start + t, c = a + o.offset;
-      const double dx = X[c] - X[a], dy = Y[c] - Y[a], dz = Z[c] - Z[a];
-      const double s = laws::stretch_from_inverse(std::sqrt(dx * dx + dy * dy + dz * dz), o.inv_ref_length);
-      if (!laws::bond_breaks(s, o.crit_stretch)) continue;
-      // The listed bond: under the lower local index of its two ends.
       const int i = std::min(row_point[a], row_point[c]), j = std::max(row_point[a], row_point[c]);
       for (int b = first_bond[i]; b < first_bond[i + 1]; b++)
         if (bond_list[b].j == j) {
-          break_bond(i, bond_list[b]);    // clears the row flag too
+          if (bond_list[b].stiffness_length != 0.0) break_bond(i, bond_list[b]);
           break;
         }
     }
@@ -1023,9 +1037,11 @@ void PairPMB::compute(int eflag, int vflag)
       {&PairPMB::eval<int(Tally::per_atom), false, false, false>,
        &PairPMB::eval<int(Tally::per_atom), true, false, false>,
        &PairPMB::eval<int(Tally::per_atom), false, true, false>, &PairPMB::eval<int(Tally::per_atom), true, true, false>}};
-  // Rows are compiled only for elastic bonds without alpha (rows_active); per-atom tallies use the list.
-  if (rows_active && tally == int(Tally::none)) eval<int(Tally::none), false, false, true>();
-  else if (rows_active && tally == int(Tally::global)) eval<int(Tally::global), false, false, true>();
+  // Rows are compiled only for elastic bonds (rows_active); per-atom tallies use the list.
+  static constexpr Kernel row_kernels[2][2] = {
+      {&PairPMB::eval<int(Tally::none), false, false, true>, &PairPMB::eval<int(Tally::none), false, true, true>},
+      {&PairPMB::eval<int(Tally::global), false, false, true>, &PairPMB::eval<int(Tally::global), false, true, true>}};
+  if (rows_active && tally != int(Tally::per_atom)) (this->*row_kernels[tally][any_alpha ? 1 : 0])();
   else (this->*kernels[tally][(any_plastic ? 1 : 0) + (any_alpha ? 2 : 0)])();
 }
 

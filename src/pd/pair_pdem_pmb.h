@@ -110,9 +110,10 @@ class PairPMB : public LAMMPS_NS::Pair {
   void save_plastic_sets();
   std::vector<int> first_bond;                  // CSR offsets into bond_list, per local atom
   // Lattice rows (pd/pmb_rows.h), for the force-only and global-energy steps of elastic bonds
-  // without alpha: the listed bonds between two local points that fit a row are evaluated there,
-  // the others (rest_bonds) by the general loop. bond_list stays complete: per-atom tallies,
-  // plasticity, alpha and computes use it, and a bond that breaks in either place breaks in both.
+  // (with or without alpha): the listed bonds between two local points that fit a row are
+  // evaluated there, the others (rest_bonds) by the general loop. bond_list stays complete:
+  // per-atom tallies, plasticity and computes use it, and a bond that breaks in either place
+  // breaks in both.
   bool lattice_rows = true;       // pair_style keyword
   bool rows_active = false;
   RowBonds row_bonds;

@@ -19,7 +19,8 @@ struct RowOffset {
   int offset;                  // partner = point + offset (> 0), in row numbering
   double stiffness_length;     // c beta V_i V_j xi (as ListedBond)
   double inv_ref_length;       // 1/xi
-  double crit_stretch;         // s0: the bond breaks when s > s0 (the test of the general loop)
+  double crit_stretch;         // s0: the bond breaks when s > s0 + the raise (the test of the general loop)
+  double alpha;                // compression raise of the critical stretch (0: none)
 };
 
 struct Row {
@@ -32,14 +33,24 @@ struct RowBonds {
   std::vector<Row> rows;
   std::vector<RowOffset> offsets;
   std::vector<double> intact;    // per row bond: 1 until it breaks, then 0 (a factor of its force)
+  bool any_alpha = false;        // some offset has alpha > 0: the sweep keeps the raises
   long size() const { return static_cast<long>(intact.size()); }
 };
 
-// Forces of every intact row bond: adds to (fx, fy, fz) (row numbering, both ends) and returns
-// the sum of 1/2 k s^2 over them (0 unless with_energy). A bond stretched past s0 gets no force and is reported in
-// `over_limit` as (row, offset index) for the caller to break (it stays flagged intact here).
-double row_bond_forces(const RowBonds &bonds, const double *x, const double *y, const double *z, double *fx,
-                       double *fy, double *fz, std::vector<std::pair<int, int>> &over_limit, bool with_energy);
+// Per-point arrays in row numbering.
+struct RowPoints {
+  const double *x, *y, *z;
+  double *fx, *fy, *fz;           // forces are added
+  const double *raise = nullptr;  // alpha: each point's critical-stretch raise from the last step
+  double *raise_next = nullptr;   // alpha: raised to max(-alpha s) over the point's intact row bonds
+};
+
+// Forces of every intact row bond: adds to p.fx, p.fy, p.fz (both ends) and returns the sum of
+// 1/2 k s^2 over them (0 unless with_energy). A bond stretched past s0 + min(raise_i, raise_j)
+// gets no force and its intact flag becomes 0 here; the (row, offset index) pairs where that
+// happened are reported in `over_limit` for the caller to break the bonds in its own storage.
+double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pair<int, int>> &over_limit,
+                       bool with_energy);
 
 }    // namespace PDEM
 

@@ -477,27 +477,31 @@ TEST(PairPMB, OneAndTwoRanksAgree)
 // compute pair's c_rows[1] (bonds in rows) shows that rows carried most of the block's bonds.
 TEST(PairPMB, LatticeRowsGiveTheListsRun)
 {
-  auto punched = [](const std::string &rows, double &pe, double &row_bonds) {
+  auto punched = [](const std::string &coeff, const std::string &rows, double &pe, double &row_bonds) {
     LammpsSession lmp;
-    const Snapshot snap = run_and_snapshot(lmp, punched_block("newton on", "", "s s s", "lattice_rows " + rows),
+    const Snapshot snap = run_and_snapshot(lmp, punched_block("newton on", coeff, "s s s", "lattice_rows " + rows),
                                            "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1]\n"
                                            "run 300");
     pe = lmp.thermo("pe");
     row_bonds = lmp.global_compute("rows", 0);
     return snap;
   };
-  double pe_rows = 0.0, pe_list = 0.0, in_rows = 0.0, in_rows_off = 0.0;
-  const Snapshot rows = punched("yes", pe_rows, in_rows);
-  const Snapshot list = punched("no", pe_list, in_rows_off);
-  expect_same(rows, list, 1e-13, "lattice rows against the list");
-  EXPECT_NEAR(pe_rows, pe_list, 1e-12 * std::fabs(pe_list));
-  // The block has 1,377 points and 82,841 bonds (sites 0..16 x 0..8 x 0..8): on one rank most must
-  // be in rows. (Split across 2 ranks along x, each row keeps 9 points, of which the 3 next to the
-  // other rank have ghost partners: rows are too short to form, and the list does the work.)
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
-  if (np == 1) EXPECT_GT(in_rows, 35000.0) << "bonds in lattice rows";
-  EXPECT_EQ(in_rows_off, 0.0) << "lattice_rows no";
+  // Elastic bonds, and with alpha (the rows then keep each point's compression raise too).
+  for (const std::string coeff : {"", "alpha 0.25"}) {
+    SCOPED_TRACE("coefficients: '" + coeff + "'");
+    double pe_rows = 0.0, pe_list = 0.0, in_rows = 0.0, in_rows_off = 0.0;
+    const Snapshot rows = punched(coeff, "yes", pe_rows, in_rows);
+    const Snapshot list = punched(coeff, "no", pe_list, in_rows_off);
+    expect_same(rows, list, 1e-13, "lattice rows against the list");
+    EXPECT_NEAR(pe_rows, pe_list, 1e-12 * std::fabs(pe_list));
+    // The block has 1,377 points and 82,841 bonds (sites 0..16 x 0..8 x 0..8): on one rank most must
+    // be in rows. (Split across 2 ranks along x, each row keeps 9 points, of which the 3 next to the
+    // other rank have ghost partners: rows are too short to form, and the list does the work.)
+    int np = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &np);
+    if (np == 1) EXPECT_GT(in_rows, 35000.0) << "bonds in lattice rows";
+    EXPECT_EQ(in_rows_off, 0.0) << "lattice_rows no";
+  }
 }
 
 // The permanent sets of plastic bonds live in the force loop's list during a run and are saved to
