@@ -2,12 +2,15 @@
 """Benchmark pair pdem/pmb against stock peri/pmb on the same scene, in one run of this script.
 
 The scene is tools/bench/in.stock_peri_cylinder (59,073 points, dx = 0.5 mm, horizon 1.5001 mm)
-and its pdem/pmb twin tools/bench/in.pdem_pmb_cylinder. Prints per-step time, bond updates per
-second, memory per bond and the ratio stock/ours, for 1 and 2 MPI ranks. Not part of the tests.
+and its pdem/pmb twin tools/bench/in.pdem_pmb_cylinder, with the same material (alpha 0.25
+included). Prints per-step time, bond updates per second, memory per bond and the ratio
+stock/ours, for 1 and 2 MPI ranks: ours as the stock material, without alpha, with the portable
+row loop (PDEM_ROWS_PORTABLE=1, no AVX2/FMA copy), and with partial volumes. Not part of the tests.
 
 usage: tools/bench_pmb.py [--steps N] [--stock-steps N] [--ranks 1,2]
 """
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -19,11 +22,11 @@ LAUNCHER = ROOT / "tools" / "pdem-lmp"
 BENCH = ROOT / "tools" / "bench"
 
 
-def run(deck, steps, ranks, extra=()):
+def run(deck, steps, ranks, extra=(), env=None):
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [str(LAUNCHER)] + (["-np", str(ranks)] if ranks > 1 else []) + \
               ["-in", str(BENCH / deck), "-var", "steps", str(steps), "-log", "none", *extra]
-        out = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True)
+        out = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env={**os.environ, **(env or {})})
     if out.returncode != 0:
         sys.exit(f"benchmark run failed: {' '.join(cmd)}\n{out.stdout[-2000:]}{out.stderr[-2000:]}")
     text = out.stdout
@@ -50,9 +53,12 @@ def main():
     for ranks in [int(r) for r in args.ranks.split(",")]:
         stock = run("in.stock_peri_cylinder", args.stock_steps, ranks)
         ours = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no"])
+        no_alpha = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no", "-var", "alpha", "0"])
+        portable = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no"], {"PDEM_ROWS_PORTABLE": "1"})
         ours_pv = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "yes"])
         nb = ours["bonds"]
-        rows = [("peri/pmb (stock)", stock, nb), ("pdem/pmb partial_volume no", ours, nb),
+        rows = [("peri/pmb (stock)", stock, nb), ("pdem/pmb (stock material)", ours, nb),
+                ("pdem/pmb alpha 0", no_alpha, nb), ("pdem/pmb portable loop", portable, nb),
                 ("pdem/pmb partial_volume yes", ours_pv, ours_pv["bonds"])]
         for name, r, bonds in rows:
             rate = bonds / r["step_s"] if bonds else float("nan")

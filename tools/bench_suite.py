@@ -191,10 +191,11 @@ def main():
             nb = ours["bonds"]
             how = "held still" if still == "yes" else "moving"
             say(f"| {ranks} | {how} | peri/pmb (stock) | {stock['step_s']:.4f} | {nb / stock['step_s']:.3e} | - | 1 |")
-            say(f"| {ranks} | {how} | pdem/pmb | {ours['step_s']:.4f} | {nb / ours['step_s']:.3e} | "
+            say(f"| {ranks} | {how} | pdem/pmb (same material) | {ours['step_s']:.4f} | {nb / ours['step_s']:.3e} | "
                 f"{ours['bytes_per_bond']:.1f} | {stock['step_s'] / ours['step_s']:.1f} |")
         say("")
-        say("Bond updates count each bond once per step. The issue's scene moves the indenter through an "
+        say("Both decks use the stock material, alpha 0.25 included (pdem/pmb keyword alpha). "
+            "Bond updates count each bond once per step. The issue's scene moves the indenter through an "
             "equal-style variable; fix indent then has LAMMPS ask every pair style for energy and virial "
             "on every step (it schedules the next step for the variable's computes), so both styles tally "
             "energy every step. 'Held still' is the same cylinder with the indenter fixed above the surface "
@@ -274,7 +275,7 @@ def main():
         total = 200e-6 / 1e-8
         say(f"{r['atoms']} points, {r['bonds']} bonds, 2 ranks: {r['step_s']:.3f} s/step over {steps} steps, "
             f"{r['mem_mb']:.0f} MB on the largest rank. Projected for 200 us at dt = 1e-8 s ({total:.0f} steps, "
-            f"bonds only): {r['step_s'] * total / 3600:.1f} h.")
+            f"bonds only, alpha 0.25): {r['step_s'] * total / 3600:.1f} h.")
         say("")
         # The case deck itself: the sphere, glass-glass contact, alpha 0.25, adaptive dt, HDF5.
         case = ROOT / "examples" / "brittle-cylinder" / "in.brittle_cylinder"
