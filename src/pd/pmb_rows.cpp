@@ -88,8 +88,10 @@ __attribute__((target("avx2,fma"))) double sweep_avx2_fma(PDEM_SWEEP_ARGS)
 bool use_avx2_fma()
 {
   // PDEM_ROWS_PORTABLE=1 keeps the portable loop (same-machine A/B timing, bitwise comparisons).
-  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-      !std::getenv("PDEM_ROWS_PORTABLE");
+  static const bool yes = [] {
+    __builtin_cpu_init();    // in case this runs before libgcc's own initialiser
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && !std::getenv("PDEM_ROWS_PORTABLE");
+  }();
   return yes;
 }
 #else
