@@ -62,6 +62,25 @@ def synthetic(path, threshold_ring=0.4):
     return x0, types, damage, blob, dist
 
 
+class LaminateCompare(unittest.TestCase):
+    """examples/laminated-plate/compare.py on the synthetic body: with no damage in either file
+    (step 0), the Fig. 20 row "more on ply 2" must fail (0 against 0 shows nothing), not pass as
+    an infinite ratio; with damage in both (step 100, the same file twice) the ratio is exactly 1."""
+
+    def test_more_on_ply2_needs_damage(self):
+        compare = TOOLS.parent / "examples" / "laminated-plate" / "compare.py"
+        with tempfile.TemporaryDirectory() as tmp:
+            f = Path(tmp) / "synthetic.h5"
+            synthetic(f)
+            for step, verdict, ratio in (("0", "FAIL", "xnan"), ("100", "FAIL", "x1.000")):
+                out = subprocess.run([sys.executable, str(compare), str(f), str(f), "--step", step],
+                                     capture_output=True, text=True)
+                line = next(ln for ln in out.stdout.splitlines() if ln.startswith("more on ply 2"))
+                self.assertEqual(line.split()[-1], verdict, line)
+                self.assertIn(ratio, line)
+                self.assertEqual(out.returncode, 1)
+
+
 class DamageExtent(unittest.TestCase):
     @classmethod
     def setUpClass(cls):

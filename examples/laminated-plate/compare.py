@@ -144,7 +144,8 @@ def main():
         verdict=verdict_difference(mh["width"] - ms["width"], dx, both))
     share_s = p2s["top_layer_damaged"] / p2s["top_layer_points"]
     share_h = p2h["top_layer_damaged"] / p2h["top_layer_points"]
-    ratio = share_h / share_s if share_s > 0 else float("inf")
+    # Neither damaged: "more" is not shown (a ratio 0/0 must not pass as infinite).
+    ratio = share_h / share_s if share_s > 0 else (float("inf") if share_h > 0 else float("nan"))
     rows.append((by_id["more_on_ply2"]["short"], "more (x >= 1.25)", f"{100 * share_s:.2f}%", f"{100 * share_h:.2f}%",
                  f"x{ratio:.3f}", "PASS" if ratio >= 1.25 else "FAIL"))
     failed += rows[-1][-1] == "FAIL"
