@@ -152,7 +152,10 @@ def bond_loop_floor():
                 if m:
                     lines.append(f"| {name} | {m.group(1).strip()}{m.group(3)} | {m.group(2)} |")
     return header + ".\n\n" + "\n".join(lines) + (
-        "\n\nThe plugin is built portably (first rows). Removing sqrt and division from the list loop, or "
+        "\n\nThe plugin's general list loop is built portably (the SSE2 rows); its lattice-row loop has "
+        "a portable copy and an AVX2+FMA copy that it picks at run time on CPUs that have both (the "
+        "`-mavx2 -mfma` rows kernel; `PDEM_ROWS_PORTABLE=1` keeps the portable one). Removing sqrt and "
+        "division from the list loop, or "
         "its scatter to f_j, saves a part; laying partners out along lattice rows lets the compiler "
         "vectorise, and the arithmetic alone, on data in L1, is the floor of the floating-point units. "
         "Issue #3's 20x is about 0.018 s/step on section 1's cylinder, 5.5 ns per bond-step with the "

@@ -182,7 +182,8 @@ def pictures(runs, outdir):
         r = runs[name]
         sc = extent.section_axes(r["snap"], r["m"], axes[2 * k:2 * k + 2], title=name)
     fig.colorbar(sc, ax=list(axes), label="damage", shrink=0.4)
-    fig.suptitle("Section through the impact axis, final state (cf. Walayat et al. 2023, Fig. 19); dashed: "
+    when = ", ".join(f"{name} t = {runs[name]['m']['time'] * 1e6:.1f} us" for name in ("simple", "hybrid"))
+    fig.suptitle(f"Section through the impact axis, {when} (cf. Walayat et al. 2023, Fig. 19); dashed: "
                  "measured depth and radius", fontsize=9)
     paths.append(out / "laminated_sections.png")
     fig.savefig(paths[-1], dpi=110)
