@@ -861,7 +861,8 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
-  if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global);    // after force_before: the virial sees row forces too
+  // After force_before: the virial sees row forces too.
+  if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global);
   const int *const first = ROWS ? rest_first.data() : first_bond.data();
   const int *const rest = rest_bonds.data();
 

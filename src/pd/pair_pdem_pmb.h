@@ -124,8 +124,8 @@ class PairPMB : public LAMMPS_NS::Pair {
   std::vector<double> row_coords, row_forces;  // x | y | z blocks in row numbering
   std::vector<std::pair<int, int>> rows_over_limit;
   void compile_rows();
-  double eval_rows(bool with_energy);
-  double bond_list_bytes() const;    // energy only when the step tallies it
+  double eval_rows(bool with_energy);    // energy only when the step tallies it
+  double bond_list_bytes() const;
   void clear_row_bond(int i, int j);
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
   std::vector<LAMMPS_NS::imageint> listed_images;

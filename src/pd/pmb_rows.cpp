@@ -127,7 +127,8 @@ double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pai
     if (static_cast<int>(own.size()) < 4 * n) own.resize(4 * n);
     double *ax = own.data(), *ay = ax + n, *az = ay + n, *ra = az + n;
     for (int t = 0; t < 3 * n; t++) ax[t] = 0.0;
-    for (int t = 0; t < n; t++) ra[t] = -HUGE_VAL;
+    if (alpha)
+      for (int t = 0; t < n; t++) ra[t] = -HUGE_VAL;
     for (int q = 0; q < row.noffsets; q++) {
       const RowOffset &o = bonds.offsets[row.first_offset + q];
       const int j0 = i0 + o.offset;
