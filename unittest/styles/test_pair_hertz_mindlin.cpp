@@ -528,6 +528,74 @@ TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
   EXPECT_GT(largest_difference(straight, keyed_state(fresh, x0)), 1e-7);
 }
 
+// A PD plate hit obliquely by a sphere, pdem/pmb and pdem/hertz/mindlin under hybrid/overlay, with
+// friction and alpha, split by a restart file written inside one run. LAMMPS's hybrid styles keep
+// their sub-styles' settings in a restart file but not their coefficients, so the continued deck
+// gives its pair_coeff lines again; that must not rebuild the families (from the deformed
+// positions) or drop the contact springs. Tolerance as RestartMidContactContinuesTheRun: the atoms
+// come back in another local order (round-off), 1e-9 of the 0.01 m / 80 m/s scales.
+TEST(PairHertzMindlin, HybridImpactSplitByRestartContinuesTheRun)
+{
+  const std::string files = scratch_path("hybrid.*.restart");
+  const std::string coeffs = R"(
+pair_coeff 1 1 pdem/pmb E 22.35e9 rho 2200 s0 5e-4 alpha 0.25
+pair_coeff 1 1 pdem/hertz/mindlin E 22.35e9 nu 0.25 friction 0.3
+pair_coeff 2 2 pdem/hertz/mindlin E 205e9 nu 0.3
+pair_coeff 1 2 pdem/hertz/mindlin E 22.35e9 205e9 nu 0.25 0.3 friction 0.3
+)";
+  const std::string integrate = R"(comm_modify vel yes
+fix nveplate plate nve
+fix nveball ball nve/sphere
+compute dmg all pdem/damage/atom
+timestep 1e-8
+)";
+  // 13 x 13 x 5 points at 0.5 mm; the sphere (R = 1.5 mm) 1 um above the top centre point.
+  const std::string scene = PDEM::test::contact_box("hybrid sphere peri", 0.01, 2) + R"(
+lattice sc 0.0005
+region plate block -6.1 6.1 -6.1 6.1 -4.1 0.1
+create_atoms 1 region plate
+set type 1 diameter 0.0005
+set type 1 volume 1.25e-10
+set type 1 mass 2.75e-7
+create_atoms 2 single 0 0 0.001751 units box
+set type 2 diameter 0.003
+set type 2 density 7945
+group plate type 1
+group ball type 2
+velocity ball set 20 0 -80 units box
+pair_style hybrid/overlay pdem/pmb 0.0015001 partial_volume no pdem/hertz/mindlin
+)" + coeffs + integrate;
+  std::vector<double> straight, x0, damage_at_split, damage_straight;
+  {
+    LammpsSession lmp;
+    lmp.run(scene + "run 0");
+    x0 = lmp.gather("x", 3);
+    lmp.run("restart 150 " + files + "\nrun 150");
+    damage_at_split = lmp.gather("c_dmg", 1);
+    lmp.run("run 150");
+    straight = keyed_state(lmp, x0);
+    damage_straight = lmp.gather("c_dmg", 1);
+  }
+  std::string file = files;
+  file.replace(file.find('*'), 1, "150");
+  auto continued = [&](const std::string &after_setup, std::vector<double> &damage) {
+    LammpsSession lmp;
+    lmp.run("read_restart " + file + "\n" + coeffs + integrate + "run 0\n" + after_setup + "run 150");
+    damage = lmp.gather("c_dmg", 1);
+    return keyed_state(lmp, x0);
+  };
+  std::vector<double> damage;
+  EXPECT_LE(largest_difference(straight, continued("", damage)), 1e-9);
+  EXPECT_LE(largest_difference(damage_straight, damage), 1e-12) << "damage after the continued run";
+  // The split falls inside the impact: bonds break after it, or the bonds would prove nothing ...
+  const double sum_at_split = std::accumulate(damage_at_split.begin(), damage_at_split.end(), 0.0);
+  EXPECT_GT(std::accumulate(damage_straight.begin(), damage_straight.end(), 0.0), 1.01 * sum_at_split)
+      << "damage must grow after the restart point";
+  EXPECT_GT(sum_at_split, 0.0) << "bonds must have broken before the restart point";
+  // ... and the contact springs matter: without them the continuation differs.
+  EXPECT_GT(largest_difference(straight, continued("unfix PDEM_CONTACTS\n", damage)), 1e-7);
+}
+
 // PD points that share an intact bond never touch through the contact style; once the bond is
 // broken (fragments) they do, when the deck covers PD-PD pairs.
 TEST(PairHertzMindlin, BondedPdPointsDoNotTouchBrokenOnesDo)
