@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Tests of tools/pdem_cone_crack.py on synthetic point clouds with a known cone, written in the
-HDF5 layout of fix pdem/damage (doc/fix_pdem_damage.md). Independent of LAMMPS.
+HDF5 layout of fix pdem/damage (doc/fix_pdem_damage.md), and of how the brittle-cylinder
+compare.py reads the logs of a run continued from restart files. Independent of LAMMPS.
 
 usage: test_cone_crack_tool.py [-v]     (needs numpy, h5py, matplotlib)
 """
@@ -161,6 +162,36 @@ class CommandLine(unittest.TestCase):
         self.assertEqual(len(res), 2)
         self.assertIsNone(res[0]["cone"])
         self.assertIsNotNone(res[1]["cone"])
+
+
+class BrittleCompareLogs(unittest.TestCase):
+    """examples/brittle-cylinder/compare.py reads the contact force of a run continued from a
+    restart file from log.lammps and log.lammps.2: the continuation repeats the steps after its
+    restart file (here from t = 3), and its rows replace the first log's from there on."""
+
+    @staticmethod
+    def log(path, rows):
+        lines = ["LAMMPS (22 Jul 2025)", "   Step          Time            Dt             fz"]
+        lines += [f"{10 * k:10d} {t:g} 1e-08 {fz:g}" for k, (t, fz) in enumerate(rows)]
+        lines += ["Loop time of 1.0 on 1 procs for 50 steps with 10 atoms", "Total wall time: 0:00:01"]
+        path.write_text("\n".join(lines) + "\n")
+
+    def test_continuation_rows_replace_the_repeated_ones(self):
+        import importlib.util
+        spec = importlib.util.spec_from_file_location(
+            "brittle_compare", TOOL.parent.parent / "examples" / "brittle-cylinder" / "compare.py")
+        compare = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(compare)
+        with tempfile.TemporaryDirectory() as tmp:
+            log = Path(tmp) / "log.lammps"
+            self.log(log, [(0, 0.0), (1, 1.0), (2, 2.0), (3, 3.0), (4, 4.0), (5, 5.0)])
+            self.assertEqual(compare.thermo_rows(log), [(t, float(t)) for t in range(6)])
+            self.log(Path(tmp) / "log.lammps.2", [(3, -3.0), (4, -4.0), (5, -5.0), (6, -6.0)])
+            self.assertEqual(compare.thermo_rows(log), [(0, 0.0), (1, 1.0), (2, 2.0), (3, -3.0), (4, -4.0),
+                                                        (5, -5.0), (6, -6.0)])
+            # A third part is found only after the second (.2, .3, ...).
+            self.log(Path(tmp) / "log.lammps.3", [(6, 60.0), (7, 70.0)])
+            self.assertEqual(compare.thermo_rows(log)[-3:], [(5, -5.0), (6, 60.0), (7, 70.0)])
 
 
 if __name__ == "__main__":

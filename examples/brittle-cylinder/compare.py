@@ -5,7 +5,7 @@ paper, Hertz theory and the quasi-static Hertzian cone, with PASS/FAIL, plus PNG
 usage: compare.py RUN [RUN ...] [--time T | --last] [--png DIR] [--log NAME]
 Each RUN is the folder of one run of in.brittle_cylinder (-var outdir RUN -log RUN/log.lammps):
 it holds log.lammps, brittle_cylinder.h5 (the snapshots) and brittle_cylinder_final.h5 (the last
-state). The cone is measured by tools/pdem_cone_crack.py before the waves reflected by the far
+state). A run continued from a restart file (-var from a|b) logs to log.lammps.2, then .3, ... The cone is measured by tools/pdem_cone_crack.py before the waves reflected by the far
 faces come back (published.json 'measure_at'), or on the snapshot nearest --time T (seconds), or
 on the last state (--last). With runs at several speeds, the trend 'damage more localised at
 higher speed' is checked too. Tolerances and their reasons are in published.json.
@@ -46,8 +46,28 @@ def run_parameters(log):
     raise SystemExit(f"compare: {log} has no 'brittle-cylinder:' line (not a log of in.brittle_cylinder?)")
 
 
+def run_logs(log):
+    """The log of a run and of its continuations from restart files: LOG, then LOG.2, LOG.3, ..."""
+    log = Path(log)
+    logs, n = [log], 2
+    while log.with_name(f"{log.name}.{n}").exists():
+        logs.append(log.with_name(f"{log.name}.{n}"))
+        n += 1
+    return logs
+
+
 def thermo_rows(log):
-    """(time, fz) of every thermo line of the log's runs."""
+    """(time, fz) of every thermo line of the log's runs and of its continuations (run_logs). A
+    continuation repeats the steps after its restart file; the later log's rows replace them."""
+    rows = []
+    for part in run_logs(log):
+        new = thermo_rows_of(part)
+        if new:
+            rows = [r for r in rows if r[0] < new[0][0]] + new
+    return rows
+
+
+def thermo_rows_of(log):
     rows, cols = [], None
     for line in Path(log).read_text().splitlines():
         w = line.split()
