@@ -509,7 +509,8 @@ void PairPMB::compile_bond_list()
 
 // Rows of bonds that lattice points share (pd/pmb_rows.h). Points are numbered by atom ID; a bond
 // between two local points belongs to its lower-numbered end. Consecutive points whose bonds have
-// the same offsets and constants (to round-off) form a row; rows shorter than min_row stay in the list.
+// the same offsets and constants (to round-off), up to a few holes, form a row; rows shorter than
+// min_row stay in the list.
 void PairPMB::compile_rows()
 {
   constexpr int min_row = 4;
@@ -558,47 +559,93 @@ void PairPMB::compile_rows()
   auto bond_alpha = [&](int k, int offset) {
     return any_alpha ? alpha[type[row_point[k]]][type[row_point[k + offset]]] : 0.0;
   };
-  auto same_bonds = [&](int a, int b) {
-    const int n = later_first[a + 1] - later_first[a];
-    if (n == 0 || n != later_first[b + 1] - later_first[b]) return false;
-    for (int e = 0; e < n; e++) {
-      const auto &[off_a, bond_a] = later[later_first[a] + e];
-      const auto &[off_b, bond_b] = later[later_first[b] + e];
-      const ListedBond &p = bond_list[bond_a], &q = bond_list[bond_b];
-      if (off_a != off_b || p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length) ||
-          !alike(p.inv_ref_length, q.inv_ref_length) || bond_alpha(a, off_a) != bond_alpha(b, off_b))
-        return false;
+  // A row is a run of consecutive points with one table of offsets. A point need not have a bond
+  // at every offset of its row (a partner beyond the surface, on another rank, or broken before
+  // the list was compiled): that slot is a hole, a zero intact flag, and a bond to a ghost partner
+  // stays in the list. Holes cost as much as bonds in the row loop, so a point joins a row
+  // only while at most max_holes of the row's slots are holes, and only with the same constants
+  // at every offset the row already has (5%: on the benchmark cylinder of tools/bench_pmb.py rows
+  // then hold 96.9% of the bonds, with 2.5% holes; 10% and 20% cost more CPU per step). Along a
+  // lattice row of a convex body the offsets are the same for every point, so the points near the
+  // surface join the interior's rows.
+  constexpr double max_holes = 0.05;
+  struct Slot {
+    int offset;
+    const ListedBond *bond;    // the row's constants for this offset (its first point's bond)
+    double alpha;
+  };
+  std::vector<Slot> table, merged;
+  // Merges point k's bonds into `table` (into `merged`); false if a shared offset's constants differ.
+  auto merge_point = [&](int k) {
+    merged.clear();
+    size_t a = 0;
+    for (int e = later_first[k]; e < later_first[k + 1]; e++) {
+      const auto &[offset, b] = later[e];
+      while (a < table.size() && table[a].offset < offset) merged.push_back(table[a++]);
+      const ListedBond &q = bond_list[b];
+      if (a < table.size() && table[a].offset == offset) {
+        const ListedBond &p = *table[a].bond;
+        if (p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length) ||
+            !alike(p.inv_ref_length, q.inv_ref_length) || table[a].alpha != bond_alpha(k, offset))
+          return false;
+        merged.push_back(table[a++]);
+      } else {
+        merged.push_back({offset, &q, bond_alpha(k, offset)});
+      }
     }
+    while (a < table.size()) merged.push_back(table[a++]);
     return true;
   };
   std::vector<char> in_row(bond_list.size(), 0);
   row_of_point.assign(nlocal, -1);
+  long row_bond_count = 0;
   for (int k = 0; k < nlocal;) {
+    table.clear();
+    merge_point(k);
+    table.swap(merged);
     int length = 1;
-    while (k + length < nlocal && same_bonds(k, k + length)) length++;
-    if (length >= min_row) {
+    long filled = later_first[k + 1] - later_first[k];
+    while (k + length < nlocal) {
+      const int c = k + length;
+      if (!merge_point(c)) break;
+      const long slots = static_cast<long>(length + 1) * static_cast<long>(merged.size());
+      const long now_filled = filled + later_first[c + 1] - later_first[c];
+      // Every slot's partner index must be a local point (holes read its coordinates).
+      if (merged.empty() || c + merged.back().offset >= nlocal ||
+          static_cast<double>(slots - now_filled) > max_holes * static_cast<double>(slots))
+        break;
+      table.swap(merged);
+      filled = now_filled;
+      length++;
+    }
+    if (length >= min_row && !table.empty()) {
       Row row;
       row.start = k, row.length = length;
       row.first_offset = static_cast<int>(row_bonds.offsets.size());
-      row.noffsets = later_first[k + 1] - later_first[k];
+      row.noffsets = static_cast<int>(table.size());
       row.first_bond = row_bonds.size();
-      for (int e = later_first[k]; e < later_first[k + 1]; e++) {
-        const ListedBond &bond = bond_list[later[e].second];
-        row_bonds.offsets.push_back({later[e].first, bond.stiffness_length, bond.inv_ref_length, bond.crit_stretch,
-                                     bond_alpha(k, later[e].first)});
-      }
+      for (const Slot &slot : table)
+        row_bonds.offsets.push_back({slot.offset, slot.bond->stiffness_length, slot.bond->inv_ref_length,
+                                     slot.bond->crit_stretch, slot.alpha});
+      row_bonds.intact.resize(row_bonds.intact.size() + static_cast<size_t>(row.noffsets) * length, 0.0);
       for (int t = 0; t < length; t++) {
         row_of_point[k + t] = static_cast<int>(row_bonds.rows.size());
-        for (int e = later_first[k + t]; e < later_first[k + t + 1]; e++) in_row[later[e].second] = 1;
+        int q = 0;
+        for (int e = later_first[k + t]; e < later_first[k + t + 1]; e++) {
+          while (table[q].offset < later[e].first) q++;
+          row_bonds.intact[row.first_bond + static_cast<long>(q) * length + t] = 1.0;
+          in_row[later[e].second] = 1;
+        }
       }
-      row_bonds.intact.insert(row_bonds.intact.end(), static_cast<size_t>(row.noffsets) * length, 1.0);
+      row_bond_count += filled;
       row_bonds.rows.push_back(row);
     }
     k += length;
   }
   // Rows pay off when they carry most bonds: otherwise (a body broken into pieces, atoms not in
   // lattice order) the list alone is faster than rows plus a list reached through an index.
-  if (2 * row_bonds.size() < later_first[nlocal]) return no_rows();
+  if (2 * row_bond_count < later_first[nlocal]) return no_rows();
+  row_bonds.nbonds = row_bond_count;
   rows_active = true;
   rest_first.assign(nlocal + 1, 0);
   rest_bonds.clear();
@@ -647,7 +694,8 @@ double PairPMB::eval_rows(bool with_energy)
     for (int t = 0; t < row.length; t++) {
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
       if (row_bonds.intact[flag] != 0.0) continue;
-      // The listed bond: under the lower local index of its two ends; broken now unless it was before.
+      // The listed bond: under the lower local index of its two ends; broken now unless it was
+      // before. A hole has no intact local bond (it would be in the row), so none is found.
       const int a = row.start + t, c = a + o.offset;
       const int i = std::min(row_point[a], row_point[c]), j = std::max(row_point[a], row_point[c]);
       for (int b = first_bond[i]; b < first_bond[i + 1]; b++)
@@ -1024,7 +1072,7 @@ void PairPMB::compute(int eflag, int vflag)
   }
 
   if (any_alpha && update->setupflag) raises_for_setup();
-  pvector[0] = rows_active ? static_cast<double>(row_bonds.size()) : 0.0;
+  pvector[0] = rows_active ? static_cast<double>(row_bonds.nbonds) : 0.0;
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
       : (eflag_either || vflag_either)          ? int(Tally::global)

@@ -48,7 +48,8 @@ template <bool WITH_ENERGY, bool ALPHA>
     const double live = s > limit ? 0.0 : was;
     intact[t] = live;
     lost += was - live;
-    const double fr = live * (k_over_xi * s) / rr;
+    // A hole's partner is any point, possibly (fragments) at the same place: select, not multiply.
+    const double fr = live > 0.0 ? (k_over_xi * s) / rr : 0.0;
     if (WITH_ENERGY) sum_s2 += live * (s * s);
     ax[t] += fr * dx;
     ay[t] += fr * dy;

@@ -2,7 +2,8 @@
 //
 // Points are numbered in atom-ID order (the order create_atoms makes them: along lattice rows).
 // A row is a run of consecutive points whose bonds to later points have the same index offsets and
-// the same constants (interior points of a lattice row, for one material); its bonds are
+// the same constants (interior points of a lattice row, for one material; a point that lacks a
+// bond at one of its row's offsets has a hole there: a slot whose intact flag is 0); its bonds are
 // evaluated one offset at a time over the whole row, on coordinates kept in separate contiguous
 // arrays, so that partners are contiguous too and the compiler vectorises the loop. Bonds that do
 // not fit a row (surfaces, other materials, partners on other ranks) stay in the general list.
@@ -26,13 +27,14 @@ struct RowOffset {
 struct Row {
   int start, length;           // points start .. start + length - 1
   int first_offset, noffsets;  // into the offsets table
-  long first_bond;             // this row's intact flags: first_bond + o * length + t
+  long first_bond;             // this row's intact flags: first_bond + o * length + t (holes too)
 };
 
 struct RowBonds {
   std::vector<Row> rows;
   std::vector<RowOffset> offsets;
-  std::vector<double> intact;    // per row bond: 1 until it breaks, then 0 (a factor of its force)
+  std::vector<double> intact;    // per row slot: 1 for a bond until it breaks, then 0; 0 for a hole
+  long nbonds = 0;               // slots that held a bond when the rows were compiled
   bool any_alpha = false;        // some offset has alpha > 0: the sweep keeps the raises
   long size() const { return static_cast<long>(intact.size()); }
 };
