@@ -496,11 +496,12 @@ TEST(PairPMB, LatticeRowsGiveTheListsRun)
     EXPECT_NEAR(pe_rows, pe_list, 1e-12 * std::fabs(pe_list));
     // The block has 1,377 points and 82,841 bonds (sites 0..16 x 0..8 x 0..8): on one rank most must
     // be in rows (73,703; 65,000 needs the points at the block's faces in their lattice rows, with
-    // holes where their partners are missing: without holes rows hold 58,166). (Split across 2 ranks along x, each row keeps 9 points, of which the 3 next to the
-    // other rank have ghost partners: rows are too short to form, and the list does the work.)
+    // holes where their partners are missing: without holes rows hold 58,166). Split across 2
+    // ranks along x, a row's points next to the other rank have holes where their partners are
+    // ghosts: rows hold 45,846 bonds (without holes rows were too short to form there).
     int np = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &np);
-    if (np == 1) EXPECT_GT(in_rows, 65000.0) << "bonds in lattice rows";
+    EXPECT_GT(in_rows, np == 1 ? 65000.0 : 40000.0) << "bonds in lattice rows";
     EXPECT_EQ(in_rows_off, 0.0) << "lattice_rows no";
   }
 }
