@@ -48,8 +48,9 @@ template <bool WITH_ENERGY, bool ALPHA>
     const double live = s > limit ? 0.0 : was;
     intact[t] = live;
     lost += was - live;
-    // A hole's partner is any point, possibly (fragments) at the same place: select, not multiply.
-    const double fr = live > 0.0 ? (k_over_xi * s) / rr : 0.0;
+    // A hole's partner is any point, possibly (fragments) at the same place: rr may be 0, and the
+    // zero numerator over a positive floor keeps its force 0 (the floor changes no real bond).
+    const double fr = live * (k_over_xi * s) / (rr > 1e-300 ? rr : 1e-300);
     if (WITH_ENERGY) sum_s2 += live * (s * s);
     ax[t] += fr * dx;
     ay[t] += fr * dy;
