@@ -231,7 +231,7 @@ void FixDamageOutput::setup(int)
   // A run that starts past step 0 (after read_restart) appends; a run from step 0 starts the file.
   if (comm->me == 0 && snapshots.empty()) {
     if (update->ntimestep > 0 && file_exists(file)) {
-      hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
       if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot open {} to append to it", file);
       H5Literate(h5, H5_INDEX_NAME, H5_ITER_INC, nullptr,
                  [](hid_t root, const char *name, const H5L_info_t *, void *data) -> herr_t {
@@ -247,8 +247,11 @@ void FixDamageOutput::setup(int)
                    return 0;
                  },
                  &snapshots);
+      // Snapshots beyond the restart point belong to the run that went on from it (killed, or
+      // continued from an earlier restart file): removed, so that the file holds one history.
+      for (const auto &s : snapshots)
+        if (s.first > update->ntimestep) H5Ldelete(h5, group_name(s.first).c_str(), H5P_DEFAULT);
       H5Fclose(h5);
-      // Snapshots beyond the restart point belong to the abandoned continuation: rewritten.
       snapshots.erase(std::remove_if(snapshots.begin(), snapshots.end(),
                                      [&](const auto &s) { return s.first > update->ntimestep; }),
                       snapshots.end());

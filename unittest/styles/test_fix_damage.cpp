@@ -181,6 +181,35 @@ TEST(FixDamage, RestartAppendsAndXdmfListsEverySnapshot)
   EXPECT_NE(xdmf.find("append.h5:/step_000000000200/damage"), std::string::npos);
 }
 
+// A run continued from a restart file written inside the first run (restart N): the first run's
+// snapshots past the restart point, here its last state at step 175 (`last yes`), are removed;
+// the continuation writes its own from there.
+TEST(FixDamage, ContinuationDropsSnapshotsPastItsRestartPoint)
+{
+  const std::string h5 = scratch_path("continued.h5"), restart = scratch_path("continued.*.restart");
+  std::string at100 = restart;
+  at100.replace(at100.find('*'), 1, "100");
+  {
+    LammpsSession lmp;
+    lmp.run(punched_block(fmt::format("fix out all pdem/damage 50 {} last yes", h5)) + "restart 100 " + restart +
+            "\nrun 175");
+  }
+  if (PDEM::test::LammpsSession::world_rank() == 0) {
+    const std::vector<std::string> first = {"step_000000000000", "step_000000000050", "step_000000000100",
+                                            "step_000000000150", "step_000000000175"};
+    ASSERT_EQ(snapshot_names(h5), first);
+  }
+  {
+    LammpsSession lmp;
+    lmp.run("read_restart " + at100 + "\ncompute dmg all pdem/damage/atom\nfix nve all nve\n" +
+            fmt::format("fix out all pdem/damage 50 {}", h5) + "\nrun 100");
+  }
+  if (PDEM::test::LammpsSession::world_rank() != 0) return;
+  const std::vector<std::string> expected = {"step_000000000000", "step_000000000050", "step_000000000100",
+                                             "step_000000000150", "step_000000000200"};
+  EXPECT_EQ(snapshot_names(h5), expected);
+}
+
 // With a threshold only points damaged beyond it are written.
 TEST(FixDamage, ThresholdKeepsOnlyDamagedPoints)
 {
