@@ -94,6 +94,13 @@ add_test(NAME example_oblique_impact_np2
 add_test(NAME example_laminated_plate_np2
   COMMAND bash -c "set -o pipefail && out=$(mktemp -d) && for lam in simple hybrid; do '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.laminated_plate -var size reduced -var laminate $lam -var nout 100000 -var outdir $out -log $out/log.$lam -screen none || exit 1; done && '${PDEM_TOOLS_PYTHON}' compare.py $out/laminated_simple.h5 $out/laminated_hybrid.h5 --png $out | tee $out/table && test $(grep -c 'PASS$' $out/table) -ge 8 && test -s $out/laminated_sections.png && test -s $out/laminated_ply2_top.png"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/laminated-plate)
+# The full-size decks' restart path on the reduced hybrid laminate: 6 us on 1 rank with restart files,
+# continued on 2 ranks from the last one to 12 us, equals the run made in one go (steps, times,
+# positions, damage: unittest/deck_restart_check.py states the tolerances).
+add_test(NAME example_laminated_plate_restart
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/deck_restart_check.py" in.laminated_plate
+          laminated_hybrid.h5 6e-6 12e-6 20 a -var size reduced -var laminate hybrid -var nout 20 -var nthermo 10
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/laminated-plate)
 # The paper's brittle cylinder (case 3, reduced: a 24 x 12 mm cylinder at the paper's spacing, 160 m/s,
 # 5.5 us, no partial volumes, dt_max 2e-8 s, the stock material with alpha 0.25): compare.py must find
 # the cone crack (its one checked row at one speed) and draw the cone fit, the 3D view and the sections.
@@ -113,7 +120,8 @@ add_test(NAME example_erosion_stream_np2
 add_test(NAME example_erosion_stream_bad_args
   COMMAND ${PROJECT_SOURCE_DIR}/examples/erosion-stream/check_bad_args.sh)
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 example_oblique_impact_np2
-  example_laminated_plate_np2 example_brittle_cylinder_np2 example_erosion_stream_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300
+  example_laminated_plate_np2 example_laminated_plate_restart example_brittle_cylinder_np2 example_erosion_stream_np2
+  PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 set_tests_properties(example_brittle_cylinder_bad_m PROPERTIES ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # tools/pdem_damage_extent.py against a synthetic snapshot whose depth, widths and per-ply volumes

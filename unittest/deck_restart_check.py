@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""A full-size deck's restart path, on its reduced scene: a run split by its own restart files
+(-var restart_every N, then -var from a|b on another number of ranks) must equal the run made
+in one go, snapshot by snapshot (fix pdem/damage HDF5 files): the same steps, the same times,
+the same damage, positions to round-off.
+
+usage: deck_restart_check.py DECK H5NAME SPLIT_T END_T EVERY FROM [-var NAME VALUE ...]
+  DECK     the input deck (in.laminated_plate, in.brittle_cylinder)
+  H5NAME   its snapshot file in -var outdir (laminated_hybrid.h5, brittle_cylinder.h5)
+  SPLIT_T  tmax of the first leg (s); END_T: tmax of the whole run (s)
+  EVERY    -var restart_every of the first leg; FROM: the restart file (a or b) written last
+The straight run and the first leg run on 1 rank, the continuation on 2. Exit 1 on a difference.
+
+Tolerances: times to 1e-12 relative (the same sums in the same order), positions to 1e-12 m (the
+continuation sums forces in another order on 2 ranks: round-off of ~1e-17 m, grown by the
+impact over ~100 steps, stays far below this; a lost contact spring or bond state moves points
+by more than 1e-9 m in these scenes), damage exactly (a bond breaks in both runs or in neither).
+"""
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(deck, ranks, outdir, log, variables):
+    cmd = [str(ROOT / "tools" / "pdem-lmp"), "-np", str(ranks), "-in", deck, "-var", "outdir", str(outdir),
+           "-log", str(log), "-screen", "none", *variables]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"deck_restart_check: {' '.join(cmd)} failed:\n{out.stdout[-2000:]}{out.stderr[-2000:]}")
+
+
+def snapshots(path):
+    with h5py.File(path, "r") as h5:
+        return {name: (h5[name].attrs["time"], h5[name]["id"][:], h5[name]["x"][:], h5[name]["damage"][:])
+                for name in h5 if name.startswith("step_")}
+
+
+def main():
+    deck, h5name, split_t, end_t, every, start = sys.argv[1:7]
+    variables = sys.argv[7:]
+    with tempfile.TemporaryDirectory() as tmp:
+        straight, split = Path(tmp) / "straight", Path(tmp) / "split"
+        straight.mkdir(), split.mkdir()
+        # create_atoms numbers atoms by rank: the straight run and the first leg run on 1 rank, so
+        # that the IDs of the two histories name the same points.
+        run(deck, 1, straight, straight / "log.lammps", variables + ["-var", "tmax", end_t])
+        run(deck, 1, split, split / "log.lammps", variables + ["-var", "tmax", split_t, "-var", "restart_every", every])
+        run(deck, 2, split, split / "log.lammps.2", variables + ["-var", "tmax", end_t, "-var", "from", start])
+        a, b = snapshots(straight / h5name), snapshots(split / h5name)
+    failed = sorted(a) != sorted(b)
+    print(f"snapshots: straight {len(a)}, split {len(b)}{' (different steps)' if failed else ''}")
+    for name in sorted(set(a) & set(b)):
+        (ta, ida, xa, da), (tb, idb, xb, db) = a[name], b[name]
+        same_ids = np.array_equal(ida, idb)
+        dt = abs(ta - tb) / max(abs(ta), 1e-300)
+        dx = float(np.abs(xa - xb).max()) if same_ids else float("inf")
+        same_damage = same_ids and np.array_equal(da, db)
+        ok = same_ids and dt <= 1e-12 and dx <= 1e-12 and same_damage
+        failed |= not ok
+        print(f"{name}: t {ta:.6e} s (relative difference {dt:.1e}), positions {dx:.1e} m, damage "
+              f"{'equal' if same_damage else 'DIFFERENT'}, max {da.max():.3f}: {'ok' if ok else 'FAIL'}")
+    print("FAIL" if failed else "PASS")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
