@@ -94,13 +94,20 @@ add_test(NAME example_oblique_impact_np2
 add_test(NAME example_laminated_plate_np2
   COMMAND bash -c "set -o pipefail && out=$(mktemp -d) && for lam in simple hybrid; do '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.laminated_plate -var size reduced -var laminate $lam -var nout 100000 -var outdir $out -log $out/log.$lam -screen none || exit 1; done && '${PDEM_TOOLS_PYTHON}' compare.py $out/laminated_simple.h5 $out/laminated_hybrid.h5 --png $out | tee $out/table && test $(grep -c 'PASS$' $out/table) -ge 8 && test -s $out/laminated_sections.png && test -s $out/laminated_ply2_top.png"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/laminated-plate)
-# The full-size decks' restart path on the reduced hybrid laminate: 6 us on 1 rank with restart files,
-# continued on 2 ranks from the last one to 12 us, equals the run made in one go (steps, times,
-# positions, damage: unittest/deck_restart_check.py states the tolerances).
+# The full-size decks' restart path: a run made on 1 rank with restart files, continued on 2 ranks
+# from the newer one, equals the run made in one go (steps, times, positions, damage:
+# unittest/deck_restart_check.py states the tolerances). The reduced hybrid laminate, 6 + 6 us: dt
+# sits at dtmax, where LAMMPS would lose elapsed time; a 12 x 6 mm brittle cylinder at 160 m/s with
+# its base held, 0.8 + 0.8 us: friction (contact springs) and alpha go through the restart.
 add_test(NAME example_laminated_plate_restart
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/deck_restart_check.py" in.laminated_plate
-          laminated_hybrid.h5 6e-6 12e-6 20 a -var size reduced -var laminate hybrid -var nout 20 -var nthermo 10
+          laminated_hybrid.h5 6e-6 12e-6 20 -var size reduced -var laminate hybrid -var nout 20 -var nthermo 10
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/laminated-plate)
+add_test(NAME example_brittle_cylinder_restart
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/deck_restart_check.py" in.brittle_cylinder
+          brittle_cylinder.h5 0.8e-6 1.6e-6 20 -var speed 160 -var diam 0.012 -var thick 0.006 -var tsnap 2e-7
+          -var dtmax 2e-8 -var pv no -var base fixed
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/brittle-cylinder)
 # The paper's brittle cylinder (case 3, reduced: a 24 x 12 mm cylinder at the paper's spacing, 160 m/s,
 # 5.5 us, no partial volumes, dt_max 2e-8 s, the stock material with alpha 0.25): compare.py must find
 # the cone crack (its one checked row at one speed) and draw the cone fit, the 3D view and the sections.
@@ -120,7 +127,8 @@ add_test(NAME example_erosion_stream_np2
 add_test(NAME example_erosion_stream_bad_args
   COMMAND ${PROJECT_SOURCE_DIR}/examples/erosion-stream/check_bad_args.sh)
 set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 example_oblique_impact_np2
-  example_laminated_plate_np2 example_laminated_plate_restart example_brittle_cylinder_np2 example_erosion_stream_np2
+  example_laminated_plate_np2 example_laminated_plate_restart example_brittle_cylinder_np2
+  example_brittle_cylinder_restart example_erosion_stream_np2
   PROPERTIES PROCESSORS 2 TIMEOUT 300
   ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 set_tests_properties(example_brittle_cylinder_bad_m PROPERTIES ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})

@@ -4,17 +4,20 @@
 in one go, snapshot by snapshot (fix pdem/damage HDF5 files): the same steps, the same times,
 the same damage, positions to round-off.
 
-usage: deck_restart_check.py DECK H5NAME SPLIT_T END_T EVERY FROM [-var NAME VALUE ...]
+usage: deck_restart_check.py DECK H5NAME SPLIT_T END_T EVERY [-var NAME VALUE ...]
   DECK     the input deck (in.laminated_plate, in.brittle_cylinder)
   H5NAME   its snapshot file in -var outdir (laminated_hybrid.h5, brittle_cylinder.h5)
   SPLIT_T  tmax of the first leg (s); END_T: tmax of the whole run (s)
-  EVERY    -var restart_every of the first leg; FROM: the restart file (a or b) written last
+  EVERY    -var restart_every of the first leg; the continuation reads the newer of its two files
 The straight run and the first leg run on 1 rank, the continuation on 2. Exit 1 on a difference.
 
-Tolerances: times to 1e-12 relative (the same sums in the same order), positions to 1e-12 m (the
-continuation sums forces in another order on 2 ranks: round-off of ~1e-17 m, grown by the
-impact over ~100 steps, stays far below this; a lost contact spring or bond state moves points
-by more than 1e-9 m in these scenes), damage exactly (a bond breaks in both runs or in neither).
+Tolerances: times to 1e-12 relative (the elapsed time is a sum of the same steps; LAMMPS loses
+part of it unless the deck gives it back after read_restart, a difference of order 1), positions
+to 1e-12 m (the continuation sums forces in another order on 2 ranks: round-off of 1e-17 m
+grows to ~1e-16 m over these ~100 steps, far below the bound, while a state the restart file
+failed to carry, a bond, a contact spring, an alpha raise, moves impacted points by far more:
+the unit tests of the styles measure 1e-7 m and more for each), damage exactly (a bond breaks in
+both runs or in neither).
 """
 import subprocess
 import sys
@@ -42,8 +45,8 @@ def snapshots(path):
 
 
 def main():
-    deck, h5name, split_t, end_t, every, start = sys.argv[1:7]
-    variables = sys.argv[7:]
+    deck, h5name, split_t, end_t, every = sys.argv[1:6]
+    variables = sys.argv[6:]
     with tempfile.TemporaryDirectory() as tmp:
         straight, split = Path(tmp) / "straight", Path(tmp) / "split"
         straight.mkdir(), split.mkdir()
@@ -51,7 +54,8 @@ def main():
         # that the IDs of the two histories name the same points.
         run(deck, 1, straight, straight / "log.lammps", variables + ["-var", "tmax", end_t])
         run(deck, 1, split, split / "log.lammps", variables + ["-var", "tmax", split_t, "-var", "restart_every", every])
-        run(deck, 2, split, split / "log.lammps.2", variables + ["-var", "tmax", end_t, "-var", "from", start])
+        newest = max(split.glob("*.restart.[ab]"), key=lambda f: f.stat().st_mtime_ns)
+        run(deck, 2, split, split / "log.lammps.2", variables + ["-var", "tmax", end_t, "-var", "from", newest.name[-1]])
         a, b = snapshots(straight / h5name), snapshots(split / h5name)
     failed = sorted(a) != sorted(b)
     print(f"snapshots: straight {len(a)}, split {len(b)}{' (different steps)' if failed else ''}")

@@ -5,9 +5,10 @@ paper, Hertz theory and the quasi-static Hertzian cone, with PASS/FAIL, plus PNG
 usage: compare.py RUN [RUN ...] [--time T | --last] [--png DIR] [--log NAME]
 Each RUN is the folder of one run of in.brittle_cylinder (-var outdir RUN -log RUN/log.lammps):
 it holds log.lammps, brittle_cylinder.h5 (the snapshots) and brittle_cylinder_final.h5 (the last
-state). A run continued from a restart file (-var from a|b) logs to log.lammps.2, then .3, ... The cone is measured by tools/pdem_cone_crack.py before the waves reflected by the far
-faces come back (published.json 'measure_at'), or on the snapshot nearest --time T (seconds), or
-on the last state (--last). With runs at several speeds, the trend 'damage more localised at
+state); a run continued from a restart file (-var from a|b) logs to log.lammps.2, .3, ... The
+cone is measured by tools/pdem_cone_crack.py before the waves reflected by the far faces come
+back (published.json 'measure_at'), or on the snapshot nearest --time T (seconds), or on the
+last state (--last). With runs at several speeds, the trend 'damage more localised at
 higher speed' is checked too. Tolerances and their reasons are in published.json.
 Exit status: 1 if any checked row fails, 0 otherwise.
 """

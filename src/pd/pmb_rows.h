@@ -6,7 +6,7 @@
 // bond at one of its row's offsets has a hole there: a slot whose intact flag is 0); its bonds are
 // evaluated one offset at a time over the whole row, on coordinates kept in separate contiguous
 // arrays, so that partners are contiguous too and the compiler vectorises the loop. Bonds that do
-// not fit a row (surfaces, other materials, partners on other ranks) stay in the general list.
+// not fit a row (points in no row, partners on other ranks) stay in the general list.
 // The physics of one bond is that of laws/pmb.h: f = k/xi s / r along the bond, w = 1/2 k s^2.
 #ifndef PDEM_PD_PMB_ROWS_H
 #define PDEM_PD_PMB_ROWS_H

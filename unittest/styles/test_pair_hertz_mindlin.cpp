@@ -532,8 +532,11 @@ TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
 // friction and alpha, split by a restart file written inside one run. LAMMPS's hybrid styles keep
 // their sub-styles' settings in a restart file but not their coefficients, so the continued deck
 // gives its pair_coeff lines again; that must not rebuild the families (from the deformed
-// positions) or drop the contact springs. Tolerance as RestartMidContactContinuesTheRun: the atoms
-// come back in another local order (round-off), 1e-9 of the 0.01 m / 80 m/s scales.
+// positions) or drop the contact springs. The atoms come back in another local order, so sums
+// run in another order: round-off of ~1e-17 m and ~1e-13 m/s, grown by 150 steps of contact;
+// the bound, 1e-9 in metres, m/s and rad/s alike, is far above that and far below what a lost
+// state does (without the springs: > 1e-7, below). Damage is a sum of the same bond volumes in
+// the same order per point: equal up to round-off of its last bits (1e-12).
 TEST(PairHertzMindlin, HybridImpactSplitByRestartContinuesTheRun)
 {
   const std::string files = scratch_path("hybrid.*.restart");
@@ -567,12 +570,11 @@ pair_style hybrid/overlay pdem/pmb 0.0015001 partial_volume no pdem/hertz/mindli
 )" + coeffs + integrate;
   std::vector<double> straight, x0, damage_at_split, damage_straight;
   {
+    // One run of 300 steps: the file written at step 150 is all the continuation has.
     LammpsSession lmp;
     lmp.run(scene + "run 0");
     x0 = lmp.gather("x", 3);
-    lmp.run("restart 150 " + files + "\nrun 150");
-    damage_at_split = lmp.gather("c_dmg", 1);
-    lmp.run("run 150");
+    lmp.run("restart 150 " + files + "\nrun 300");
     straight = keyed_state(lmp, x0);
     damage_straight = lmp.gather("c_dmg", 1);
   }
@@ -580,7 +582,9 @@ pair_style hybrid/overlay pdem/pmb 0.0015001 partial_volume no pdem/hertz/mindli
   file.replace(file.find('*'), 1, "150");
   auto continued = [&](const std::string &after_setup, std::vector<double> &damage) {
     LammpsSession lmp;
-    lmp.run("read_restart " + file + "\n" + coeffs + integrate + "run 0\n" + after_setup + "run 150");
+    lmp.run("read_restart " + file + "\n" + coeffs + integrate + "run 0");
+    damage_at_split = lmp.gather("c_dmg", 1);
+    lmp.run(after_setup + "run 150");
     damage = lmp.gather("c_dmg", 1);
     return keyed_state(lmp, x0);
   };
