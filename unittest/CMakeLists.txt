@@ -118,6 +118,10 @@ add_test(NAME example_brittle_cylinder_np2
 add_test(NAME example_brittle_cylinder_bad_m
   COMMAND bash -c "out=$('${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -in in.brittle_cylinder -var m 0.5 -log none -echo none 2>&1); rc=$?; echo \"$out\" | tail -n 2; test $rc -eq 1 && echo \"$out\" | grep -q 'm (horizon in spacings) must be >= 1, got 0.5' && ! echo \"$out\" | grep -q 'Created .* atoms'"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/brittle-cylinder)
+# Malformed restart variables of the two full-size decks end them with their own error line, exit 1.
+add_test(NAME example_decks_bad_restart_args
+  COMMAND ${PROJECT_SOURCE_DIR}/unittest/decks/bad_restart_args.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(example_decks_bad_restart_args PROPERTIES ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # The erosion-stream deck (reduced, defaults: four spheres at 30 m/s, normal incidence) checked by
 # the sweep tool on its own log: counts, removed = inserted - present and target = main body +
 # eroded mass at every thermo row, a finite rate, some erosion (seven PASS lines, exit 0).
