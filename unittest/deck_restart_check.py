@@ -12,7 +12,7 @@ usage: deck_restart_check.py DECK H5NAME SPLIT_T END_T EVERY [-var NAME VALUE ..
 The straight run and the first leg run on 1 rank, the continuation on 2. Exit 1 on a difference.
 
 Tolerances: times to 1e-12 relative (the elapsed time is a sum of the same steps; LAMMPS loses
-part of it unless the deck gives it back after read_restart, a difference of order 1), positions
+part of it after read_restart unless fix pdem/adapt gives it back, a difference of order 1), positions
 to 1e-12 m (the continuation sums forces in another order on 2 ranks: round-off of 1e-17 m
 grows to ~1e-16 m over these ~100 steps, far below the bound, while a state the restart file
 failed to carry, a bond, a contact spring, an alpha raise, moves impacted points by far more:

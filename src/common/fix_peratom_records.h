@@ -9,6 +9,8 @@
 #include "error.h"
 #include "fix.h"
 
+#include "common/global_restart.h"
+
 #include <cstdio>
 
 namespace PDEM {
@@ -48,14 +50,8 @@ class FixPerAtomRecords : public LAMMPS_NS::Fix {
   }
 
  protected:
-  // Global restart state: rank 0 writes `n` doubles behind their size in bytes.
-  void write_global(FILE *fp, const double *values, int n) const
-  {
-    if (comm->me != 0) return;
-    const int size = n * static_cast<int>(sizeof(double));
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(values, sizeof(double), n, fp);
-  }
+  // Global restart state: n doubles (common/global_restart.h).
+  void write_global(FILE *fp, const double *values, int n) const { write_global_restart(comm->me, fp, values, n); }
 };
 
 }    // namespace PDEM

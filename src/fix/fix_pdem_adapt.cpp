@@ -1,5 +1,6 @@
 #include "fix/fix_pdem_adapt.h"
 
+#include "common/global_restart.h"
 #include "common/parse.h"
 #include "contact/pair_pdem_hertz_mindlin.h"
 #include "pd/pair_pdem_pmb.h"
@@ -52,6 +53,7 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
       error->all(FLERR, "fix pdem/adapt: unknown keyword '{}' (known: pd contact displace dtmin dtmax)", key);
     }
   }
+  dtmax_given = dtmax > 0.0;
   if (dtmin > 0.0 && dtmax > 0.0 && dtmin > dtmax)
     error->all(FLERR, "fix pdem/adapt: dtmin {} is larger than dtmax {}", dtmin, dtmax);
 
@@ -62,6 +64,7 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
   extscalar = 0;
   extvector = 0;
   time_depend = 1;
+  restart_global = 1;
 }
 
 int FixAdaptiveTimeStep::setmask() { return END_OF_STEP; }
@@ -133,6 +136,26 @@ void FixAdaptiveTimeStep::adapt()
   if (force->pair) force->pair->reset_dt();
   for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
   output->reset_dt();
+}
+
+// The restart record: its layout version, the ceiling in use (the deck's timestep when no dtmax
+// was given: after read_restart the timestep is the adaptive step of the moment, not the ceiling).
+void FixAdaptiveTimeStep::write_restart(FILE *fp)
+{
+  const double state[2] = {1.0, dtmax};
+  write_global_restart(comm->me, fp, state, 2);
+}
+
+void FixAdaptiveTimeStep::restart(char *buf)
+{
+  const auto *state = reinterpret_cast<const double *>(buf);
+  if (!dtmax_given && state[1] > 0.0) dtmax = state[1];
+  // LAMMPS keeps the elapsed time as the time at the last change of dt plus the steps since; a
+  // restart file written during a run holds both, but the next run's Integrate::init moves the
+  // step of the last change to the current step without adding the steps since. Bringing the time
+  // up to date now, with LAMMPS's own update, gives them back. When anything between read_restart
+  // and this fix already did (timestep, reset_timestep), the steps since are 0 and this adds 0.
+  update->update_time();
 }
 
 double FixAdaptiveTimeStep::compute_scalar() { return update->dt; }

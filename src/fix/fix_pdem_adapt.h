@@ -20,6 +20,8 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
 
   // Which limit set the last step (thermo f_ID[2]).
   enum Limit { NONE = 0, PD = 1, CONTACT = 2, DISPLACEMENT = 3, DTMAX = 4, DTMIN = 5 };
@@ -29,6 +31,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   double contact_steps = 50.0;     // steps per contact half period; 0 = off
   double max_move = 0.1;           // fraction of a radius (or PD spacing) per step; 0 = off
   double dtmin = 0.0, dtmax = 0.0; // 0 = no bound (dtmax defaults to the deck's timestep)
+  bool dtmax_given = false;        // dtmax from the fix command, not from the deck's timestep
   int limit = NONE;
   double last_wanted = 0.0;        // the step the criteria asked for, before clamping
   LAMMPS_NS::bigint dtmin_hits = 0;

@@ -277,3 +277,48 @@ run 2
     EXPECT_EQ(lmp.fix_vector("a", 0), 1e-6) << "horizon " << horizon;   // [1]: dt
   }
 }
+
+// A run continued from a restart file written during a run (`restart N`) keeps the straight run's
+// time and the deck's ceiling on dt:
+// - LAMMPS stores time as (time at the last change of dt, that step) and its next run drops the
+//   steps since; here dt last changed at step 0 and the file is written at step 4, so without the
+//   fix's restore the continued time is 4 steps short (measured: 8.8e-8 s of 1.24e-6 s);
+// - the restart file's dt is the adaptive step of the moment (here held at a tenth of the PD limit
+//   by the displacement criterion, the block moving fast), not the deck's timestep: without the
+//   saved ceiling the continued run could never return to the PD limit once the block stops.
+// Both runs do the same arithmetic, so time and dt agree to round-off (1e-12).
+TEST(FixAdapt, ContinuationFromARestartWrittenDuringARunKeepsTimeAndCeiling)
+{
+  const double dx = 0.001, delta = 3.0001 * dx;
+  const std::string files = PDEM::test::scratch_path("adapt_run.*.restart");
+  const std::string fix = "fix a all pdem/adapt 1 pd 0.8 contact off displace 0.05";
+  const std::string thermo = "thermo_style custom step time dt f_a[1] f_a[2]\n";
+  double pd_dt = 0.0, time_straight = 0.0, dt_straight = 0.0;
+  std::string moving;
+  {
+    LammpsSession lmp;
+    lmp.run(pd_block(dx, 4, delta, fix) + thermo + "run 0");
+    pd_dt = lmp.thermo("dt");
+    ASSERT_EQ(lmp.fix_vector("a", 1), 1.0) << "the still block is limited by the PD criterion";
+    // The displacement limit 0.05 dx / v at a tenth of the PD limit.
+    moving = fmt::format("velocity all set {} 0 0 units box", 0.05 * dx / (0.1 * pd_dt));
+    lmp.run(moving + "\nrestart 4 " + files + "\nrun 6\nrestart 0");
+    ASSERT_EQ(lmp.fix_vector("a", 1), 3.0) << "the moving block is limited by the displacement criterion";
+    ASSERT_NEAR(lmp.thermo("dt"), 0.1 * pd_dt, 1e-12 * pd_dt);
+    lmp.run("velocity all set 0 0 0 units box\nrun 5");
+    time_straight = lmp.thermo("time");
+    dt_straight = lmp.thermo("dt");
+    EXPECT_NEAR(dt_straight, pd_dt, 1e-12 * pd_dt) << "the stopped block is back at the PD limit";
+  }
+  const std::string file4 = PDEM::test::scratch_path("adapt_run.4.restart");
+  // As the example decks did before the fix gave the time back: the line must not count it twice.
+  for (const std::string after_read : {"", "reset_timestep $(step) time $(time)"}) {
+    SCOPED_TRACE("after read_restart: '" + after_read + "'");
+    LammpsSession lmp;
+    lmp.run("read_restart " + file4 + "\n" + after_read + "\nfix nve all nve\n" + fix + "\n" + thermo +
+            "run 2\nvelocity all set 0 0 0 units box\nrun 5");
+    EXPECT_EQ(lmp.thermo("step"), 11.0);
+    EXPECT_NEAR(lmp.thermo("time"), time_straight, 1e-12 * time_straight);
+    EXPECT_NEAR(lmp.thermo("dt"), dt_straight, 1e-12 * dt_straight);
+  }
+}
