@@ -194,5 +194,29 @@ class BrittleCompareLogs(unittest.TestCase):
             self.assertEqual(compare.thermo_rows(log)[-3:], [(5, -5.0), (6, 60.0), (7, 70.0)])
 
 
+class BrittleCompareMirrorPlanes(unittest.TestCase):
+    """compare.py's split of the far half's damage: on the mirror planes x = 0, y = 0 or elsewhere.
+    A 9 x 9 x 9 lattice (dx 1, top layer z = 8): in the far half (z < 4) damage 0.9 on the plane
+    x = 0 (9 x 4 = 36 points) and at 3 points off every mirror plane; damage 0.4 (below the
+    threshold) on y = 0; damage 0.9 in the near half (not counted)."""
+
+    def test_counts(self):
+        import importlib.util
+        spec = importlib.util.spec_from_file_location(
+            "brittle_compare_planes", TOOL.parent.parent / "examples" / "brittle-cylinder" / "compare.py")
+        compare = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(compare)
+        g = np.arange(-4, 5, dtype=float)
+        x0 = np.array([(x, y, z) for z in range(9) for y in g for x in g])
+        dmg = np.zeros(len(x0))
+        far = x0[:, 2] < 4
+        dmg[far & (x0[:, 0] == 0)] = 0.9
+        dmg[far & (x0[:, 1] == 0) & (x0[:, 0] != 0)] = 0.4
+        for x, y, z in [(1, 2, 0), (-3, 1, 2), (2, -4, 3)]:
+            dmg[(x0[:, 0] == x) & (x0[:, 1] == y) & (x0[:, 2] == z)] = 0.9
+        dmg[(x0[:, 2] >= 5) & (x0[:, 0] == 2)] = 0.9
+        self.assertEqual(compare.mirror_plane_split(x0, dmg, 0.5, {"ztop": 8.0, "dx": 1.0}), (36, 3))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -135,8 +135,22 @@ def localisation(x0, damage, centre, radius):
     return float(damage[near].sum()) / total
 
 
-def sections_over_time(run, p, png, panels=6):
-    """The paper's Figs. 10-11: damage in the section y = 0 through the axis at `panels` times."""
+def mirror_plane_split(x0, damage, threshold, p):
+    """Points damaged above `threshold` in the far half of the cylinder (the half away from the
+    impact), on the set-up's mirror planes x = 0 and y = 0 through the axis, and elsewhere (the
+    diagonal mirror planes x = +-y count as elsewhere). The set-up is mirror-symmetric about both planes to round-off, so a
+    crack that the far-face reflections open there runs along a plane of points (each losing
+    bonds to both sides) and the section y = 0 lies in it: the split says how much of what that
+    section shows is such a crack."""
+    far = (x0[:, 2] < 0.5 * p["ztop"]) & (damage > threshold)
+    on = far & ((np.abs(x0[:, 0]) < 0.25 * p["dx"]) | (np.abs(x0[:, 1]) < 0.25 * p["dx"]))
+    return int(on.sum()), int((far & ~on).sum())
+
+
+def sections_over_time(run, p, png, panels=6, angle_deg=0.0):
+    """The paper's Figs. 10-11: damage in a section through the axis at `panels` times: the plane
+    y = 0 (angle 0), or the plane turned by `angle_deg` about the axis (the points within dx/2
+    of it, placed at their distance along it), off the mirror planes x = 0, y = 0 and x = +-y."""
     import h5py
     import matplotlib
     matplotlib.use("Agg")
@@ -153,15 +167,19 @@ def sections_over_time(run, p, png, panels=6):
         for ax, name, letter in zip(axes.flat, pick, "abcdefghi"):
             g = h5[name]
             x0, x, dmg = g["x0"][()], g["x"][()], g["damage"][()]
-            slab = np.abs(x0[:, 1]) <= 0.5 * dx
-            sc = ax.scatter(x[slab, 0] * 1e3, x[slab, 2] * 1e3, c=dmg[slab], s=2.5, cmap="turbo", vmin=0, vmax=1, lw=0)
+            co, si = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+            slab = np.abs(-si * x0[:, 0] + co * x0[:, 1]) <= 0.5 * dx
+            along = co * x[slab, 0] + si * x[slab, 1]
+            sc = ax.scatter(along * 1e3, x[slab, 2] * 1e3, c=dmg[slab], s=2.5, cmap="turbo", vmin=0, vmax=1, lw=0)
             ax.set_aspect("equal")
             ax.set_title(f"({letter}) t = {g.attrs['time'] * 1e6:.1f} us", fontsize=9)
             ax.tick_params(labelsize=7)
         for ax in list(axes.flat)[len(pick):]:
             ax.axis("off")
         fig.colorbar(sc, ax=axes, shrink=0.9, label="damage")
-        fig.suptitle(f"brittle cylinder, {p['speed']:g} m/s: damage in the section y = 0 (x, z in mm; cf. paper Figs. 10-11)",
+        plane = "y = 0 (x, z in mm)" if angle_deg == 0.0 else \
+            f"at {angle_deg:g} deg to y = 0, points within dx/2 (distance along it, z in mm)"
+        fig.suptitle(f"brittle cylinder, {p['speed']:g} m/s: damage in the section {plane}; cf. paper Figs. 10-11",
                      fontsize=10)
     fig.savefig(png, dpi=110)
     plt.close(fig)
@@ -254,6 +272,9 @@ def main():
         print(f"{'cone depth below the surface (mm)':<44}{'-':>26}{fmt(res.get('depth', 0) * 1e3):>12}{'':>12}  (info)")
         print(f"{'damaged volume, damage > ' + format(thr, 'g') + ' (mm^3)':<44}{'-':>26}"
               f"{res['damaged_volume'] * 1e9:>12.4g}{'':>12}  (info)")
+        on, off = mirror_plane_split(x0, dmg, thr, p)
+        print(f"{'far half > ' + format(thr, 'g') + ': on planes x=0, y=0 / elsewhere':<44}{'-':>26}"
+              f"{str(on) + ' / ' + str(off):>12}{'':>12}  (info: points)")
         print(f"{'share of damage within R of impact':<44}{'-':>26}{L:>12.3f}{'':>12}  (trend below)")
         print(f"{'peak contact force until then (kN)':<44}{'Hertz F_max ' + format(h['F_max'] / 1e3, '.4g'):>26}"
               f"{fmt(fpeak / 1e3 if fpeak is not None else None, '.4g'):>12}"
@@ -264,6 +285,7 @@ def main():
             print(f"picture: {tool.plot_3d(res, x0, dmg, args.png / f'damage3d_{tag}.png', f'{v:g} m/s, t = {time * 1e6:.2f} us, points with damage > {thr:g}')}")
             if (run / "brittle_cylinder.h5").exists():
                 print(f"picture: {sections_over_time(run, p, args.png / f'sections_{tag}.png')}")
+                print(f"picture: {sections_over_time(run, p, args.png / f'sections_{tag}_22deg.png', angle_deg=22.5)}")
         summary.append({"speed": v, "time": time, "L": L, "alpha": alpha})
         print()
 
