@@ -273,8 +273,8 @@ def main():
         print(f"{'damaged volume, damage > ' + format(thr, 'g') + ' (mm^3)':<44}{'-':>26}"
               f"{res['damaged_volume'] * 1e9:>12.4g}{'':>12}  (info)")
         on, off = mirror_plane_split(x0, dmg, thr, p)
-        print(f"{'far half > ' + format(thr, 'g') + ': on planes x=0, y=0 / elsewhere':<44}{'-':>26}"
-              f"{str(on) + ' / ' + str(off):>12}{'':>12}  (info: points)")
+        print(f"{'far half > ' + format(thr, 'g') + ', on planes x=0, y=0 / off':<44}{'-':>26}"
+              f"{' ' + str(on) + ' / ' + str(off):>12}{'':>12}  (info: points)")
         print(f"{'share of damage within R of impact':<44}{'-':>26}{L:>12.3f}{'':>12}  (trend below)")
         print(f"{'peak contact force until then (kN)':<44}{'Hertz F_max ' + format(h['F_max'] / 1e3, '.4g'):>26}"
               f"{fmt(fpeak / 1e3 if fpeak is not None else None, '.4g'):>12}"
