@@ -137,11 +137,11 @@ def localisation(x0, damage, centre, radius):
 
 def mirror_plane_split(x0, damage, threshold, p):
     """Points damaged above `threshold` in the far half of the cylinder (the half away from the
-    impact), on the set-up's mirror planes x = 0 and y = 0 through the axis, and elsewhere (the
-    diagonal mirror planes x = +-y count as elsewhere). The set-up is mirror-symmetric about both planes to round-off, so a
-    crack that the far-face reflections open there runs along a plane of points (each losing
-    bonds to both sides) and the section y = 0 lies in it: the split says how much of what that
-    section shows is such a crack."""
+    impact), on the mirror planes x = 0 and y = 0 through the axis, and elsewhere (the diagonal
+    mirror planes x = +-y count as elsewhere). The set-up and the lattice are mirror-symmetric
+    about both planes; a crack that the far-face reflections open there runs along a plane of
+    points (each losing bonds to both sides), and the section y = 0 lies in it: the split says
+    how much of what that section shows is such a crack."""
     far = (x0[:, 2] < 0.5 * p["ztop"]) & (damage > threshold)
     on = far & ((np.abs(x0[:, 0]) < 0.25 * p["dx"]) | (np.abs(x0[:, 1]) < 0.25 * p["dx"]))
     return int(on.sum()), int((far & ~on).sum())

@@ -149,6 +149,11 @@ void FixAdaptiveTimeStep::write_restart(FILE *fp)
 void FixAdaptiveTimeStep::restart(char *buf)
 {
   const auto *state = reinterpret_cast<const double *>(buf);
+  if (state[0] != 1.0) {
+    if (comm->me == 0)
+      error->warning(FLERR, "fix pdem/adapt: restart record of an unknown layout ({}) ignored", state[0]);
+    return;
+  }
   if (!dtmax_given && state[1] > 0.0) dtmax = state[1];
   // LAMMPS keeps the elapsed time as the time at the last change of dt plus the steps since; a
   // restart file written during a run holds both, but the next run's Integrate::init moves the
