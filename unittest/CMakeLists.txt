@@ -110,7 +110,8 @@ add_test(NAME example_brittle_cylinder_restart
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/brittle-cylinder)
 # The paper's brittle cylinder (case 3, reduced: a 24 x 12 mm cylinder at the paper's spacing, 160 m/s,
 # 5.5 us, no partial volumes, dt_max 2e-8 s, the stock material with alpha 0.25): compare.py must find
-# the cone crack (its one checked row at one speed) and draw the cone fit, the 3D view and the sections.
+# the cone crack (its one checked row at one speed) and draw the cone fit, the 3D view and the sections
+# (through y = 0 and at 22.5 deg to it, off the mirror planes).
 add_test(NAME example_brittle_cylinder_np2
   COMMAND bash -c "set -o pipefail && out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.brittle_cylinder -var speed 160 -var diam 0.024 -var thick 0.012 -var tmax 5.5e-6 -var tsnap 1e-6 -var dtmax 2e-8 -var pv no -var outdir $out -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' compare.py $out --png $out | tee $out/table && test $(grep -c 'PASS$' $out/table) -eq 1 && test -s $out/cone_160ms.png && test -s $out/damage3d_160ms.png && test -s $out/sections_160ms.png && test -s $out/sections_160ms_22deg.png"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/brittle-cylinder)
