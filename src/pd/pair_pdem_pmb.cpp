@@ -520,6 +520,7 @@ void PairPMB::compile_rows()
     rows_active = false;
     row_bonds = RowBonds();
     row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
+    rest_copies.clear();
   };
   no_rows();
   if (!lattice_rows || any_plastic) return;
@@ -655,6 +656,14 @@ void PairPMB::compile_rows()
       if (!in_row[b]) rest_bonds.push_back(b);
   }
   rest_first[nlocal] = static_cast<int>(rest_bonds.size());
+  copy_rest_bonds();
+}
+
+void PairPMB::copy_rest_bonds()
+{
+  rest_copies.resize(rest_bonds.size());
+  for (size_t q = 0; q < rest_bonds.size(); q++) rest_copies[q] = bond_list[rest_bonds[q]];
+  rest_copies_stale = false;
 }
 
 // The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
@@ -913,6 +922,8 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global);
   const int *const first = ROWS ? rest_first.data() : first_bond.data();
   const int *const rest = rest_bonds.data();
+  if (ROWS && rest_copies_stale) copy_rest_bonds();
+  ListedBond *const walk = ROWS ? rest_copies.data() : list;
 
   for (int i = 0; i < nlocal; i++) {
     const int end = first[i + 1];
@@ -921,7 +932,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
     for (int q = first[i]; q < end; q++) {
       const int b = ROWS ? rest[q] : q;
-      ListedBond &bond = list[b];
+      ListedBond &bond = walk[q];
       const int j = bond.j;
       const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi, dz = x[3 * j + 2] - zi;
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -932,11 +943,15 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
         s0_next[i] = std::max(s0_next[i], raise);
         if (bond.slot_j != ghost_slot) s0_next[j] = std::max(s0_next[j], raise);
         if (laws::bond_breaks(s, bond.crit_stretch + std::min(point_s0[i], point_s0[j]))) {
-          break_bond(i, bond);
+          break_bond(i, list[b]);
+          if (ROWS) bond = list[b];
           continue;
         }
       } else if (laws::bond_breaks(s, bond.crit_stretch)) {
-        if (bond.stiffness_length != 0.0) break_bond(i, bond);
+        if (bond.stiffness_length != 0.0) {
+          break_bond(i, list[b]);
+          if (ROWS) bond = list[b];
+        }
         continue;
       }
       double s_el = s;
@@ -1066,6 +1081,7 @@ void PairPMB::compute(int eflag, int vflag)
   if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
   const bool list_may_change = list_stale || neighbor->ago == 0;    // the same on every rank
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
+  else if (neighbor->ago == 0) rest_copies_stale = true;    // ghost partners re-resolved in the list
   if (list_may_change) {
     resolve_missing_partners();
     bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
@@ -1091,7 +1107,10 @@ void PairPMB::compute(int eflag, int vflag)
       {&PairPMB::eval<int(Tally::none), false, false, true>, &PairPMB::eval<int(Tally::none), false, true, true>},
       {&PairPMB::eval<int(Tally::global), false, false, true>, &PairPMB::eval<int(Tally::global), false, true, true>}};
   if (rows_active && tally != int(Tally::per_atom)) (this->*row_kernels[tally][any_alpha ? 1 : 0])();
-  else (this->*kernels[tally][(any_plastic ? 1 : 0) + (any_alpha ? 2 : 0)])();
+  else {
+    (this->*kernels[tally][(any_plastic ? 1 : 0) + (any_alpha ? 2 : 0)])();
+    rest_copies_stale = true;    // bonds may have broken in the list only
+  }
 }
 
 // The bond loop of eval() without its side effects: forces as the next evaluation at these positions
@@ -1232,6 +1251,7 @@ double PairPMB::bond_list_bytes() const
   return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
       bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
       bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
+      bytes(rest_copies) +
       bytes(row_coords) + bytes(row_forces);
 }
 

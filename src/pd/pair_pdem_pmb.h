@@ -121,6 +121,13 @@ class PairPMB : public LAMMPS_NS::Pair {
   std::vector<int> row_number;      // local atom -> row numbering
   std::vector<int> row_of_point;    // row numbering -> the row whose bonds start there, or -1
   std::vector<int> rest_first, rest_bonds;    // per local atom: its listed bonds outside rows
+  // Copies of those bonds, contiguous: through rest_bonds they are a sparse walk over the whole
+  // list (a cache miss per bond, 20% of the step on the benchmark cylinder). The list stays the
+  // authority: a bond broken by the rest loop is broken there and copied back; any other change
+  // (a step on the list kernels, re-resolved ghost partners) marks the copies stale.
+  std::vector<ListedBond> rest_copies;
+  bool rest_copies_stale = false;
+  void copy_rest_bonds();
   std::vector<double> row_coords, row_forces;  // x | y | z blocks in row numbering
   std::vector<std::pair<int, int>> rows_over_limit;
   void compile_rows();
