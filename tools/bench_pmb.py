@@ -5,7 +5,8 @@ The scene is tools/bench/in.stock_peri_cylinder (59,073 points, dx = 0.5 mm, hor
 and its pdem/pmb twin tools/bench/in.pdem_pmb_cylinder, with the same material (alpha 0.25
 included). Prints per-step time, bond updates per second, memory per bond and the ratio
 stock/ours, for 1 and 2 MPI ranks: ours as the stock material, without alpha, with the portable
-row loop (PDEM_ROWS_PORTABLE=1, no AVX2/FMA copy), and with partial volumes. Not part of the tests.
+row loop (PDEM_ROWS_PORTABLE=1, no AVX2/FMA copy), with partial volumes, and with the row bonds in
+single precision (precision mixed, with and without alpha). Not part of the tests.
 
 usage: tools/bench_pmb.py [--steps N] [--stock-steps N] [--ranks 1,2]
 """
@@ -56,10 +57,14 @@ def main():
         no_alpha = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no", "-var", "alpha", "0"])
         portable = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no"], {"PDEM_ROWS_PORTABLE": "1"})
         ours_pv = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "yes"])
+        mixed = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no", "-var", "precision", "mixed"])
+        mixed_no_alpha = run("in.pdem_pmb_cylinder", args.steps, ranks,
+                             ["-var", "pv", "no", "-var", "alpha", "0", "-var", "precision", "mixed"])
         nb = ours["bonds"]
         rows = [("peri/pmb (stock)", stock, nb), ("pdem/pmb (stock material)", ours, nb),
                 ("pdem/pmb alpha 0", no_alpha, nb), ("pdem/pmb portable loop", portable, nb),
-                ("pdem/pmb partial_volume yes", ours_pv, ours_pv["bonds"])]
+                ("pdem/pmb partial_volume yes", ours_pv, ours_pv["bonds"]),
+                ("pdem/pmb precision mixed", mixed, nb), ("pdem/pmb mixed, alpha 0", mixed_no_alpha, nb)]
         for name, r, bonds in rows:
             rate = bonds / r["step_s"] if bonds else float("nan")
             bpb = f"{r['bytes_per_bond']:.1f}" if r["bytes_per_bond"] else "-"

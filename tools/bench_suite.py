@@ -158,8 +158,8 @@ def bond_loop_floor():
         "division from the list loop, or "
         "its scatter to f_j, saves a part; laying partners out along lattice rows lets the compiler "
         "vectorise, and the arithmetic alone, on data in L1, is the floor of the floating-point units. "
-        "Issue #3's 20x is about 0.018 s/step on section 1's cylinder, 5.5 ns per bond-step with the "
-        "energy tally and everything else in the step.")
+        "Issue #3's 20x is a twentieth of stock's step in section 1 (0.018 s/step on the AMD EPYC Zen 1 "
+        "machine of December 2026, 5.5 ns per bond-step with the energy tally and everything else in the step).")
 
 
 def main():
@@ -189,6 +189,10 @@ def main():
             flags = ["-var", "still", still]
             stock = bench.run("in.stock_peri_cylinder", max(10, int(30 * scale)), ranks, flags)
             ours = bench.run("in.pdem_pmb_cylinder", max(40, int(200 * scale)), ranks, ["-var", "pv", "no"] + flags)
+            mixed = bench.run("in.pdem_pmb_cylinder", max(40, int(200 * scale)), ranks,
+                              ["-var", "pv", "no", "-var", "precision", "mixed"] + flags)
+            if ranks == 1 and still == "no":
+                ratios = (stock["step_s"] / ours["step_s"], stock["step_s"] / mixed["step_s"])
             if still == "no":
                 cylinder[ranks] = ours
             nb = ours["bonds"]
@@ -196,6 +200,8 @@ def main():
             say(f"| {ranks} | {how} | peri/pmb (stock) | {stock['step_s']:.4f} | {nb / stock['step_s']:.3e} | - | 1 |")
             say(f"| {ranks} | {how} | pdem/pmb (same material) | {ours['step_s']:.4f} | {nb / ours['step_s']:.3e} | "
                 f"{ours['bytes_per_bond']:.1f} | {stock['step_s'] / ours['step_s']:.1f} |")
+            say(f"| {ranks} | {how} | pdem/pmb precision mixed | {mixed['step_s']:.4f} | {nb / mixed['step_s']:.3e} | "
+                f"{mixed['bytes_per_bond']:.1f} | {stock['step_s'] / mixed['step_s']:.1f} |")
         say("")
         say("Both decks use the stock material, alpha 0.25 included (pdem/pmb keyword alpha). "
             "Bond updates count each bond once per step. The issue's scene moves the indenter through an "
@@ -203,7 +209,10 @@ def main():
             "on every step (it schedules the next step for the variable's computes), so both styles tally "
             "energy every step. 'Held still' is the same cylinder with the indenter fixed above the surface "
             "(no variable): energy is asked for on thermo steps only, and the step is the force-only "
-            "kernel. The 20x target of issue #3 is not met.")
+            "kernel. 'precision mixed' evaluates the row bonds in single precision (doc/pair_pdem_pmb.md). "
+            f"Issue #3's target, 20x on 1 rank with the moving indenter: {ratios[0]:.1f}x in double precision "
+            f"({'met' if ratios[0] >= 20 else 'not met'}), {ratios[1]:.1f}x mixed "
+            f"({'met' if ratios[1] >= 20 else 'not met'}).")
         say("")
 
     if 2 not in skip:

@@ -20,6 +20,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 #include <unordered_map>
 
 using namespace LAMMPS_NS;
@@ -43,9 +44,9 @@ PairPMB::PairPMB(LAMMPS *lmp) : Pair(lmp)
   no_virial_fdotr_compute = 1;    // ghost forces are not used, so f.r over ghosts is wrong
   centroidstressflag = CENTROID_SAME;
   // compute pair pdem/pmb: c_ID[1] = bonds evaluated in lattice rows (summed over ranks).
-  nextra = 1;
+  nextra = 2;    // compute pair: bonds in lattice rows, and of those the ones in single precision
   pvector = new double[nextra];
-  pvector[0] = 0.0;
+  pvector[0] = pvector[1] = 0.0;
 }
 
 PairPMB::~PairPMB()
@@ -100,13 +101,14 @@ void PairPMB::allocate()
   }
 }
 
-/* pair_style pdem/pmb horizon [partial_volume yes|no] [surface_correction yes|no] */
+/* pair_style pdem/pmb horizon [partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no]
+   [precision double|mixed] */
 void PairPMB::settings(int narg, char **arg)
 {
   const ArgReader args{error, lmp, "pair_style pdem/pmb"};
   if (narg < 1)
     error->all(FLERR, "Illegal pair_style pdem/pmb command: expected 'pair_style pdem/pmb <horizon> "
-                      "[partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no]'");
+                      "[partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no] [precision double|mixed]'");
   if (!utils::is_double(arg[0]) || !(std::stod(arg[0]) > 0.0))
     error->all(FLERR, "pair_style pdem/pmb: the horizon (first argument) must be a positive length, got '{}'",
                arg[0]);
@@ -114,6 +116,7 @@ void PairPMB::settings(int narg, char **arg)
   partial_volume = true;
   surface_correction = false;
   lattice_rows = true;
+  mixed_precision = false;
   for (int iarg = 1; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg], "partial_volume") == 0)
       partial_volume = args.yes_no(narg, arg, iarg);
@@ -121,11 +124,20 @@ void PairPMB::settings(int narg, char **arg)
       surface_correction = args.yes_no(narg, arg, iarg);
     else if (strcmp(arg[iarg], "lattice_rows") == 0)
       lattice_rows = args.yes_no(narg, arg, iarg);
-    else
+    else if (strcmp(arg[iarg], "precision") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "pair_style pdem/pmb: keyword precision needs a value (double or mixed)");
+      if (strcmp(arg[iarg + 1], "double") == 0) mixed_precision = false;
+      else if (strcmp(arg[iarg + 1], "mixed") == 0) mixed_precision = true;
+      else
+        error->all(FLERR, "pair_style pdem/pmb: keyword precision expects double or mixed, got '{}'", arg[iarg + 1]);
+    } else
       error->all(FLERR, "pair_style pdem/pmb: unknown keyword '{}' (known: partial_volume surface_correction "
-                        "lattice_rows)",
+                        "lattice_rows precision)",
                  arg[iarg]);
   }
+  if (mixed_precision && !lattice_rows)
+    error->all(FLERR, "pair_style pdem/pmb: precision mixed applies to the bonds in lattice rows; it needs "
+                      "lattice_rows yes");
 }
 
 /* pair_coeff I J [E value] [rho value] [s0 value | G0 value] [yield value] */
@@ -253,6 +265,10 @@ void PairPMB::init_style()
     error->all(FLERR, "Pair style pdem/pmb needs an atom map: add 'atom_modify map array' before the box is "
                       "created");
 
+  if (mixed_precision && !atom->x0)
+    error->all(FLERR, "pair_style pdem/pmb: keyword precision mixed needs reference positions x0: use "
+                      "'atom_style peri' or 'atom_style hybrid sphere peri'");
+
   any_plastic = false;
   any_alpha = false;
   max_crit_stretch = 0.0;
@@ -273,6 +289,9 @@ void PairPMB::init_style()
   if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(bonds_fix_id) + " all PDEM/BONDS"));
   if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", bonds_fix_id);
   if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
+  if (mixed_precision && any_plastic && comm->me == 0)
+    error->warning(FLERR, "pair_style pdem/pmb: precision mixed has no effect with plastic bonds (yield): they "
+                          "are not evaluated in lattice rows");
   bonds->listed_state_saver = [this](bool run_end) {
     save_plastic_sets();
     // alpha: where the points were at the run's last evaluation (x does not change after it), for
@@ -521,6 +540,7 @@ void PairPMB::compile_rows()
     row_bonds = RowBonds();
     row_point.clear(), row_number.clear(), row_of_point.clear(), rest_first.clear(), rest_bonds.clear();
     rest_copies.clear();
+    row_anchor.clear();
   };
   no_rows();
   if (!lattice_rows || any_plastic) return;
@@ -533,12 +553,37 @@ void PairPMB::compile_rows()
   row_number.assign(nlocal, 0);
   for (int k = 0; k < nlocal; k++) row_number[row_point[k]] = k;
 
+  // Mixed precision works on displacements from reference positions: x0, shifted into the frame
+  // of each point's current image (x0 is never wrapped). A bond joins a row only if its
+  // reference bond A_j - A_i is as long as the bond's reference length (x0 is the configuration
+  // the families were built from) and, below, the same vector for every point of the row.
+  const bool mixed = mixed_precision;
+  auto anchor_step = [this](int ki, int kj, int d) { return row_anchor[3 * kj + d] - row_anchor[3 * ki + d]; };
+  if (mixed) {
+    row_anchor.resize(3 * static_cast<size_t>(nlocal));
+    double **x = atom->x, **x0 = atom->x0;
+    for (int k = 0; k < nlocal; k++) {
+      const int i = row_point[k];
+      double unwrapped[3];
+      domain->unmap(x[i], atom->image[i], unwrapped);
+      for (int d = 0; d < 3; d++) row_anchor[3 * k + d] = x0[i][d] + (x[i][d] - unwrapped[d]);
+    }
+  }
+  constexpr double same_reference = 1e-9;    // relative: round-off of lattice coordinates, no more
   // Each point's intact local-local bonds to later points, (offset, listed bond), by offset.
+  auto row_candidate = [&](int i, const ListedBond &bond) {
+    if (bond.slot_j == ghost_slot || bond.stiffness_length == 0.0) return false;
+    if (!mixed) return true;
+    const int ki = std::min(row_number[i], row_number[bond.j]), kj = std::max(row_number[i], row_number[bond.j]);
+    const double length = std::sqrt(std::pow(anchor_step(ki, kj, 0), 2) + std::pow(anchor_step(ki, kj, 1), 2) +
+                                    std::pow(anchor_step(ki, kj, 2), 2));
+    return std::fabs(length * bond.inv_ref_length - 1.0) <= same_reference;
+  };
   std::vector<int> later_first(nlocal + 1, 0);
   for (int i = 0; i < nlocal; i++)
     for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
       const ListedBond &bond = bond_list[b];
-      if (bond.slot_j == ghost_slot || bond.stiffness_length == 0.0) continue;
+      if (!row_candidate(i, bond)) continue;
       later_first[std::min(row_number[i], row_number[bond.j]) + 1]++;
     }
   for (int k = 0; k < nlocal; k++) later_first[k + 1] += later_first[k];
@@ -547,7 +592,7 @@ void PairPMB::compile_rows()
   for (int i = 0; i < nlocal; i++)
     for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
       const ListedBond &bond = bond_list[b];
-      if (bond.slot_j == ghost_slot || bond.stiffness_length == 0.0) continue;
+      if (!row_candidate(i, bond)) continue;
       const int ki = row_number[i], kj = row_number[bond.j];
       later[fill[std::min(ki, kj)]++] = {std::abs(kj - ki), b};
     }
@@ -574,6 +619,15 @@ void PairPMB::compile_rows()
     int offset;
     const ListedBond *bond;    // the row's constants for this offset (its first point's bond)
     double alpha;
+    int first_point;           // mixed precision: that point, whose reference bond the row uses
+  };
+  // Point k's reference bond at the slot's offset is the row's (its first point's).
+  auto same_step = [&](int k, const Slot &slot) {
+    const int k0 = slot.first_point, offset = slot.offset;
+    const double tolerance = same_reference / slot.bond->inv_ref_length;
+    for (int d = 0; d < 3; d++)
+      if (std::fabs(anchor_step(k, k + offset, d) - anchor_step(k0, k0 + offset, d)) > tolerance) return false;
+    return true;
   };
   std::vector<Slot> table, merged;
   // Merges point k's bonds into `table` (into `merged`); false if a shared offset's constants differ.
@@ -587,11 +641,12 @@ void PairPMB::compile_rows()
       if (a < table.size() && table[a].offset == offset) {
         const ListedBond &p = *table[a].bond;
         if (p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length) ||
-            !alike(p.inv_ref_length, q.inv_ref_length) || table[a].alpha != bond_alpha(k, offset))
+            !alike(p.inv_ref_length, q.inv_ref_length) || table[a].alpha != bond_alpha(k, offset) ||
+            (mixed && !same_step(k, table[a])))
           return false;
         merged.push_back(table[a++]);
       } else {
-        merged.push_back({offset, &q, bond_alpha(k, offset)});
+        merged.push_back({offset, &q, bond_alpha(k, offset), k});
       }
     }
     while (a < table.size()) merged.push_back(table[a++]);
@@ -625,9 +680,14 @@ void PairPMB::compile_rows()
       row.first_offset = static_cast<int>(row_bonds.offsets.size());
       row.noffsets = static_cast<int>(table.size());
       row.first_bond = row_bonds.size();
-      for (const Slot &slot : table)
+      for (const Slot &slot : table) {
         row_bonds.offsets.push_back({slot.offset, slot.bond->stiffness_length, slot.bond->inv_ref_length,
                                      slot.bond->crit_stretch, slot.alpha});
+        if (mixed)
+          for (int d = 0; d < 3; d++)
+            row_bonds.offsets.back().ref[d] =
+                static_cast<float>(anchor_step(slot.first_point, slot.first_point + slot.offset, d));
+      }
       row_bonds.intact.resize(row_bonds.intact.size() + static_cast<size_t>(row.noffsets) * length, 0.0);
       for (int t = 0; t < length; t++) {
         row_of_point[k + t] = static_cast<int>(row_bonds.rows.size());
@@ -647,6 +707,7 @@ void PairPMB::compile_rows()
   // lattice order) the list alone is faster than rows plus a list reached through an index.
   if (2 * row_bond_count < later_first[nlocal]) return no_rows();
   row_bonds.nbonds = row_bond_count;
+  if (mixed) row_bonds.use_mixed_flags();
   rows_active = true;
   rest_first.assign(nlocal + 1, 0);
   rest_bonds.clear();
@@ -666,43 +727,62 @@ void PairPMB::copy_rest_bonds()
   rest_copies_stale = false;
 }
 
-// The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
-// past their limit are broken through break_bond() as in the list.
-double PairPMB::eval_rows(bool with_energy)
+// The row sweep on copies in row numbering: positions (double) or displacements from the anchors
+// (mixed), forces added back to atom->f, alpha's raises into s0_next.
+template <class Real>
+double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy)
 {
-  if (row_bonds.rows.empty()) return 0.0;
+  constexpr bool mixed = std::is_same_v<Real, float>;
   const int n = static_cast<int>(row_point.size());
   const double *x = atom->x[0];
   double *f = atom->f[0];
-  const int blocks = row_bonds.any_alpha ? 5 : 3;
-  row_coords.resize(blocks * static_cast<size_t>(n));
-  row_forces.assign(3 * static_cast<size_t>(n), 0.0);
-  double *X = row_coords.data(), *Y = X + n, *Z = Y + n;
-  double *FX = row_forces.data(), *FY = FX + n, *FZ = FY + n;
+  coords.resize((row_bonds.any_alpha ? 5 : 3) * static_cast<size_t>(n));
+  forces.assign(3 * static_cast<size_t>(n), Real(0));
+  Real *X = coords.data(), *Y = X + n, *Z = Y + n;
+  Real *FX = forces.data(), *FY = FX + n, *FZ = FY + n;
   for (int k = 0; k < n; k++) {
     const int i = row_point[k];
-    X[k] = x[3 * i], Y[k] = x[3 * i + 1], Z[k] = x[3 * i + 2];
+    if constexpr (mixed) {
+      const double *anchor = &row_anchor[3 * static_cast<size_t>(k)];
+      X[k] = static_cast<float>(x[3 * i] - anchor[0]);
+      Y[k] = static_cast<float>(x[3 * i + 1] - anchor[1]);
+      Z[k] = static_cast<float>(x[3 * i + 2] - anchor[2]);
+    } else {
+      X[k] = x[3 * i], Y[k] = x[3 * i + 1], Z[k] = x[3 * i + 2];
+    }
   }
-  RowPoints points{X, Y, Z, FX, FY, FZ};
+  std::conditional_t<mixed, RowPointsMixed, RowPoints> points{X, Y, Z, FX, FY, FZ};
   if (row_bonds.any_alpha) {
-    double *raise = Z + n, *raise_next = raise + n;
-    for (int k = 0; k < n; k++) raise[k] = atom->s0[row_point[k]], raise_next[k] = -HUGE_VAL;
+    Real *raise = Z + n, *raise_next = raise + n;
+    for (int k = 0; k < n; k++)
+      raise[k] = static_cast<Real>(atom->s0[row_point[k]]), raise_next[k] = -std::numeric_limits<Real>::infinity();
     points.raise = raise, points.raise_next = raise_next;
   }
-  rows_over_limit.clear();
   const double energy = row_bond_forces(row_bonds, points, rows_over_limit, with_energy);
   for (int k = 0; k < n; k++) {
     const int i = row_point[k];
     f[3 * i] += FX[k], f[3 * i + 1] += FY[k], f[3 * i + 2] += FZ[k];
   }
   if (row_bonds.any_alpha)
-    for (int k = 0; k < n; k++) s0_next[row_point[k]] = std::max(s0_next[row_point[k]], points.raise_next[k]);
+    for (int k = 0; k < n; k++)
+      s0_next[row_point[k]] = std::max(s0_next[row_point[k]], static_cast<double>(points.raise_next[k]));
+  return energy;
+}
+
+// The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
+// past their limit are broken through break_bond() as in the list.
+double PairPMB::eval_rows(bool with_energy)
+{
+  if (row_bonds.rows.empty()) return 0.0;
+  rows_over_limit.clear();
+  const double energy = mixed_precision ? sweep_rows<float>(row_coords_mixed, row_forces_mixed, with_energy)
+                                        : sweep_rows<double>(row_coords, row_forces, with_energy);
   for (const auto &[r, q] : rows_over_limit) {
     const Row row = row_bonds.rows[r];
     const RowOffset o = row_bonds.offsets[row.first_offset + q];
     for (int t = 0; t < row.length; t++) {
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
-      if (row_bonds.intact[flag] != 0.0) continue;
+      if (row_bonds.slot_intact(flag)) continue;
       // The listed bond: under the lower local index of its two ends; broken now unless it was
       // before. A hole has no intact local bond (it would be in the row), so none is found.
       const int a = row.start + t, c = a + o.offset;
@@ -726,7 +806,7 @@ void PairPMB::clear_row_bond(int i, int j)
   const Row &row = row_bonds.rows[r];
   for (int q = 0; q < row.noffsets; q++)
     if (row_bonds.offsets[row.first_offset + q].offset == offset) {
-      row_bonds.intact[row.first_bond + static_cast<long>(q) * row.length + (lo - row.start)] = 0.0;
+      row_bonds.clear_slot(row.first_bond + static_cast<long>(q) * row.length + (lo - row.start));
       return;
     }
 }
@@ -930,6 +1010,8 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
     if (first[i] == end) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    // i's next raise in a register: the stores to s0_next[j] (j != i) would otherwise reload it.
+    double raise_next_i = ALPHA ? s0_next[i] : 0.0;
     for (int q = first[i]; q < end; q++) {
       const int b = ROWS ? rest[q] : q;
       ListedBond &bond = walk[q];
@@ -940,7 +1022,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
       if (ALPHA) {
         if (bond.stiffness_length == 0.0) continue;    // broken
         const double raise = -alpha[type[i]][type[j]] * s;
-        s0_next[i] = std::max(s0_next[i], raise);
+        raise_next_i = std::max(raise_next_i, raise);
         if (bond.slot_j != ghost_slot) s0_next[j] = std::max(s0_next[j], raise);
         if (laws::bond_breaks(s, bond.crit_stretch + std::min(point_s0[i], point_s0[j]))) {
           break_bond(i, list[b]);
@@ -1003,6 +1085,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
     f[3 * i] += fxi;
     f[3 * i + 1] += fyi;
     f[3 * i + 2] += fzi;
+    if (ALPHA) s0_next[i] = raise_next_i;
   }
   // A point without intact bonds keeps no limit (nothing is left to break).
   if (ALPHA) {
@@ -1089,6 +1172,7 @@ void PairPMB::compute(int eflag, int vflag)
 
   if (any_alpha && update->setupflag) raises_for_setup();
   pvector[0] = rows_active ? static_cast<double>(row_bonds.nbonds) : 0.0;
+  pvector[1] = mixed_precision ? pvector[0] : 0.0;
 
   const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
       : (eflag_either || vflag_either)          ? int(Tally::global)
@@ -1185,7 +1269,8 @@ double PairPMB::stable_time_step()
 void PairPMB::write_restart_settings(FILE *fp)
 {
   fwrite(&horizon, sizeof(double), 1, fp);
-  int flags[3] = {partial_volume ? 1 : 0, surface_correction ? 1 : 0, lattice_rows ? 1 : 0};
+  // precision shares lattice_rows' word (bit 1), so files written before it existed read as double.
+  int flags[3] = {partial_volume ? 1 : 0, surface_correction ? 1 : 0, (lattice_rows ? 1 : 0) | (mixed_precision ? 2 : 0)};
   fwrite(flags, sizeof(int), 3, fp);
 }
 
@@ -1200,7 +1285,8 @@ void PairPMB::read_restart_settings(FILE *fp)
   MPI_Bcast(flags, 3, MPI_INT, 0, world);
   partial_volume = flags[0] != 0;
   surface_correction = flags[1] != 0;
-  lattice_rows = flags[2] != 0;
+  lattice_rows = (flags[2] & 1) != 0;
+  mixed_precision = (flags[2] & 2) != 0;
 }
 
 void PairPMB::write_restart(FILE *fp)
@@ -1250,9 +1336,11 @@ double PairPMB::bond_list_bytes() const
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
       bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
+      bytes(row_bonds.intact_mixed) +
       bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
       bytes(rest_copies) +
-      bytes(row_coords) + bytes(row_forces);
+      bytes(row_coords) + bytes(row_forces) + bytes(row_anchor) + bytes(row_coords_mixed) +
+      bytes(row_forces_mixed);
 }
 
 int PairPMB::pack_forward_comm(int n, int *list, double *buf, int, int *)

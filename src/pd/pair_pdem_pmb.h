@@ -115,6 +115,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   // per-atom tallies, plasticity and computes use it, and a bond that breaks in either place
   // breaks in both.
   bool lattice_rows = true;       // pair_style keyword
+  bool mixed_precision = false;   // pair_style keyword precision: rows in single precision (pmb_rows.h)
   bool rows_active = false;
   RowBonds row_bonds;
   std::vector<int> row_point;       // row numbering (atom-ID order) -> local atom
@@ -129,9 +130,14 @@ class PairPMB : public LAMMPS_NS::Pair {
   bool rest_copies_stale = false;
   void copy_rest_bonds();
   std::vector<double> row_coords, row_forces;  // x | y | z blocks in row numbering
+  // Mixed precision: each row point's reference position (x0, in the frame of its current image)
+  // and the single-precision displacements, forces and raises of a step.
+  std::vector<double> row_anchor;    // 3 per point, interleaved
+  std::vector<float> row_coords_mixed, row_forces_mixed;
   std::vector<std::pair<int, int>> rows_over_limit;
   void compile_rows();
   double eval_rows(bool with_energy);    // energy only when the step tallies it
+  template <class Real> double sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy);
   double bond_list_bytes() const;
   void clear_row_bond(int i, int j);
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <type_traits>
 
 namespace PDEM {
 
@@ -16,41 +18,60 @@ namespace {
 // The loop stores each bond's intact flag back: the break decision is made once, here, and the
 // caller breaks exactly the bonds whose flag went to 0 (a recomputation could round differently).
 // Always inlined into the entry points below, which compile it for different instruction sets.
-#define PDEM_SWEEP_ARGS                                                                                       \
-  int n, const RowOffset &o, const double *__restrict xi, const double *__restrict yi,                        \
-      const double *__restrict zi, const double *__restrict xj, const double *__restrict yj,                 \
-      const double *__restrict zj, double *__restrict intact, double *__restrict ax, double *__restrict ay,  \
-      double *__restrict az, double *__restrict fxj, double *__restrict fyj, double *__restrict fzj,         \
-      const double *__restrict raise_i, const double *__restrict raise_j, double *__restrict ra,             \
-      double *__restrict raise_next_j, double &lost_out
-template <bool WITH_ENERGY, bool ALPHA>
-[[gnu::always_inline]] inline double sweep_offset(PDEM_SWEEP_ARGS)
+#define PDEM_SWEEP_ARGS_OF(R)                                                                                 \
+  int n, const RowOffset &o, const R *__restrict xi, const R *__restrict yi, const R *__restrict zi,          \
+      const R *__restrict xj, const R *__restrict yj, const R *__restrict zj, R *__restrict intact,          \
+      R *__restrict ax, R *__restrict ay, R *__restrict az, R *__restrict fxj, R *__restrict fyj,            \
+      R *__restrict fzj, const R *__restrict raise_i, const R *__restrict raise_j, R *__restrict ra,         \
+      R *__restrict raise_next_j, double &lost_out
+#define PDEM_SWEEP_ARGS PDEM_SWEEP_ARGS_OF(double)
+// Mixed precision (pmb_rows.h): Real = float and xi..zj hold displacements u, not positions.
+#define PDEM_SWEEP_ARGS_MIXED PDEM_SWEEP_ARGS_OF(float)
+template <class Real, bool WITH_ENERGY, bool ALPHA>
+[[gnu::always_inline]] inline double sweep_offset(PDEM_SWEEP_ARGS_OF(Real))
 {
-  const double k_over_xi = o.stiffness_length * o.inv_ref_length, inv = o.inv_ref_length, s0 = o.crit_stretch;
-  const double alpha = o.alpha;
-  double sum_s2 = 0.0, lost = 0.0;
+  constexpr bool MIXED = std::is_same_v<Real, float>;
+  // Mixed: the reference bond of the row and |xi| of that single-precision vector itself, so that
+  // the stretch is exactly 0 at eta = 0.
+  const Real ex = o.ref[0], ey = o.ref[1], ez = o.ref[2];
+  const Real len = std::sqrt(ex * ex + ey * ey + ez * ez);
+  const Real inv = MIXED ? Real(1) / len : static_cast<Real>(o.inv_ref_length);
+  const Real k_over_xi = static_cast<Real>(o.stiffness_length * o.inv_ref_length);
+  const Real s0 = static_cast<Real>(o.crit_stretch), alpha = static_cast<Real>(o.alpha);
+  const Real r_floor = MIXED ? Real(1e-30) : Real(1e-300);
+  Real sum_s2 = 0, lost = 0;
 #pragma omp simd reduction(+ : sum_s2, lost)
   for (int t = 0; t < n; t++) {
-    const double dx = xj[t] - xi[t], dy = yj[t] - yi[t], dz = zj[t] - zi[t];
-    const double rr = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double s = rr * inv - 1.0;
-    const double was = intact[t];
-    double limit = s0;
+    Real dx, dy, dz, rr, s;
+    if constexpr (MIXED) {
+      const Real hx = xj[t] - xi[t], hy = yj[t] - yi[t], hz = zj[t] - zi[t];
+      dx = ex + hx, dy = ey + hy, dz = ez + hz;
+      rr = std::sqrt(dx * dx + dy * dy + dz * dz);
+      // r^2 - xi^2 = 2 xi.eta + eta.eta, without the cancellation of the difference of squares.
+      const Real grown = hx * (2 * ex + hx) + hy * (2 * ey + hy) + hz * (2 * ez + hz);
+      s = grown * inv / (rr + len);
+    } else {
+      dx = xj[t] - xi[t], dy = yj[t] - yi[t], dz = zj[t] - zi[t];
+      rr = std::sqrt(dx * dx + dy * dy + dz * dz);
+      s = rr * inv - 1;
+    }
+    const Real was = intact[t];
+    Real limit = s0;
     if (ALPHA) {
       // As the general loop: the raise counts the bond's stretch if it was intact, even if it breaks now.
       // Value selects, not std::max/min: those return references, which GCC does not vectorise.
-      const double raise = was > 0.0 ? -alpha * s : -HUGE_VAL;
-      const double own = ra[t], partner = raise_next_j[t], ri = raise_i[t], rj = raise_j[t];
+      const Real raise = was > 0 ? -alpha * s : -std::numeric_limits<Real>::infinity();
+      const Real own = ra[t], partner = raise_next_j[t], ri = raise_i[t], rj = raise_j[t];
       ra[t] = own > raise ? own : raise;
       raise_next_j[t] = partner > raise ? partner : raise;
       limit = s0 + (ri < rj ? ri : rj);
     }
-    const double live = s > limit ? 0.0 : was;
+    const Real live = s > limit ? 0 : was;
     intact[t] = live;
     lost += was - live;
     // A hole's partner is any point, possibly (fragments) at the same place: rr may be 0, and the
     // zero numerator over a positive floor keeps its force 0 (the floor changes no real bond).
-    const double fr = live * (k_over_xi * s) / (rr > 1e-300 ? rr : 1e-300);
+    const Real fr = live * (k_over_xi * s) / (rr > r_floor ? rr : r_floor);
     if (WITH_ENERGY) sum_s2 += live * (s * s);
     ax[t] += fr * dx;
     ay[t] += fr * dy;
@@ -60,7 +81,7 @@ template <bool WITH_ENERGY, bool ALPHA>
     fzj[t] -= fr * dz;
   }
   lost_out += lost;
-  return 0.5 * o.stiffness_length * sum_s2;
+  return 0.5 * o.stiffness_length * static_cast<double>(sum_s2);
 }
 #define PDEM_SWEEP_PASS \
   n, o, xi, yi, zi, xj, yj, zj, intact, ax, ay, az, fxj, fyj, fzj, raise_i, raise_j, ra, raise_next_j, lost_out
@@ -69,10 +90,16 @@ template <bool WITH_ENERGY, bool ALPHA>
 template <bool WITH_ENERGY, bool ALPHA>
 double sweep_portable(PDEM_SWEEP_ARGS)
 {
-  return sweep_offset<WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
+  return sweep_offset<double, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
+}
+template <bool WITH_ENERGY, bool ALPHA>
+double sweep_portable_mixed(PDEM_SWEEP_ARGS_MIXED)
+{
+  return sweep_offset<float, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
 }
 
 using Sweep = double (*)(PDEM_SWEEP_ARGS);
+using SweepMixed = double (*)(PDEM_SWEEP_ARGS_MIXED);
 
 #if defined(__GNUC__) && defined(__x86_64__)
 // The same loop for CPUs with AVX2 and FMA, chosen at run time. FMA is what pays: on the
@@ -84,7 +111,12 @@ using Sweep = double (*)(PDEM_SWEEP_ARGS);
 template <bool WITH_ENERGY, bool ALPHA>
 __attribute__((target("avx2,fma"))) double sweep_avx2_fma(PDEM_SWEEP_ARGS)
 {
-  return sweep_offset<WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
+  return sweep_offset<double, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
+}
+template <bool WITH_ENERGY, bool ALPHA>
+__attribute__((target("avx2,fma"))) double sweep_avx2_fma_mixed(PDEM_SWEEP_ARGS_MIXED)
+{
+  return sweep_offset<float, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
 }
 
 bool use_avx2_fma()
@@ -100,44 +132,58 @@ bool use_avx2_fma()
 bool use_avx2_fma() { return false; }
 #endif
 
-Sweep pick_sweep(bool with_energy, bool alpha)
-{
+// One of the four (energy, alpha) instances of a sweep template, for this CPU.
 #if defined(__GNUC__) && defined(__x86_64__)
-  if (use_avx2_fma()) {
-    if (alpha) return with_energy ? &sweep_avx2_fma<true, true> : &sweep_avx2_fma<false, true>;
-    return with_energy ? &sweep_avx2_fma<true, false> : &sweep_avx2_fma<false, false>;
-  }
+#define PDEM_PICK(fast, portable)                                                                   \
+  if (use_avx2_fma()) {                                                                             \
+    if (alpha) return with_energy ? &fast<true, true> : &fast<false, true>;                         \
+    return with_energy ? &fast<true, false> : &fast<false, false>;                                  \
+  }                                                                                                 \
+  if (alpha) return with_energy ? &portable<true, true> : &portable<false, true>;                   \
+  return with_energy ? &portable<true, false> : &portable<false, false>
+#else
+#define PDEM_PICK(fast, portable)                                                                   \
+  if (alpha) return with_energy ? &portable<true, true> : &portable<false, true>;                   \
+  return with_energy ? &portable<true, false> : &portable<false, false>
 #endif
-  if (alpha) return with_energy ? &sweep_portable<true, true> : &sweep_portable<false, true>;
-  return with_energy ? &sweep_portable<true, false> : &sweep_portable<false, false>;
+Sweep pick_sweep(const RowPoints &, bool with_energy, bool alpha) { PDEM_PICK(sweep_avx2_fma, sweep_portable); }
+SweepMixed pick_sweep(const RowPointsMixed &, bool with_energy, bool alpha)
+{
+  PDEM_PICK(sweep_avx2_fma_mixed, sweep_portable_mixed);
 }
+#undef PDEM_PICK
 #undef PDEM_SWEEP_ARGS
+#undef PDEM_SWEEP_ARGS_MIXED
+#undef PDEM_SWEEP_ARGS_OF
 #undef PDEM_SWEEP_PASS
 
-}    // namespace
+double *flags_of(RowBonds &bonds, const RowPoints &) { return bonds.intact.data(); }
+float *flags_of(RowBonds &bonds, const RowPointsMixed &) { return bonds.intact_mixed.data(); }
 
-double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pair<int, int>> &over_limit,
-                       bool with_energy)
+// The rows, one offset at a time, for either precision (Real: the points' arrays).
+template <class Real, class Points>
+double sweep_rows(RowBonds &bonds, const Points &p, std::vector<std::pair<int, int>> &over_limit, bool with_energy)
 {
   const bool alpha = bonds.any_alpha;
-  const Sweep sweep = pick_sweep(with_energy, alpha);
+  const auto sweep = pick_sweep(p, with_energy, alpha);
+  Real *const flags = flags_of(bonds, p);
   double energy = 0.0;
-  std::vector<double> own(4 * 64);
+  std::vector<Real> own(4 * 64);
   for (int r = 0; r < static_cast<int>(bonds.rows.size()); r++) {
     const Row &row = bonds.rows[r];
     const int n = row.length, i0 = row.start;
     if (static_cast<int>(own.size()) < 4 * n) own.resize(4 * n);
-    double *ax = own.data(), *ay = ax + n, *az = ay + n, *ra = az + n;
-    for (int t = 0; t < 3 * n; t++) ax[t] = 0.0;
+    Real *ax = own.data(), *ay = ax + n, *az = ay + n, *ra = az + n;
+    for (int t = 0; t < 3 * n; t++) ax[t] = 0;
     if (alpha)
-      for (int t = 0; t < n; t++) ra[t] = -HUGE_VAL;
+      for (int t = 0; t < n; t++) ra[t] = -std::numeric_limits<Real>::infinity();
     for (int q = 0; q < row.noffsets; q++) {
       const RowOffset &o = bonds.offsets[row.first_offset + q];
       const int j0 = i0 + o.offset;
       double lost = 0.0;
       energy += sweep(n, o, p.x + i0, p.y + i0, p.z + i0, p.x + j0, p.y + j0, p.z + j0,
-                      bonds.intact.data() + row.first_bond + static_cast<long>(q) * n, ax, ay, az, p.fx + j0,
-                      p.fy + j0, p.fz + j0, alpha ? p.raise + i0 : nullptr, alpha ? p.raise + j0 : nullptr, ra,
+                      flags + row.first_bond + static_cast<long>(q) * n, ax, ay, az, p.fx + j0, p.fy + j0,
+                      p.fz + j0, alpha ? p.raise + i0 : nullptr, alpha ? p.raise + j0 : nullptr, ra,
                       alpha ? p.raise_next + j0 : nullptr, lost);
       if (lost > 0.0) over_limit.emplace_back(r, q);
     }
@@ -150,6 +196,26 @@ double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pai
       for (int t = 0; t < n; t++) p.raise_next[i0 + t] = std::max(p.raise_next[i0 + t], ra[t]);
   }
   return energy;
+}
+
+}    // namespace
+
+double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pair<int, int>> &over_limit,
+                       bool with_energy)
+{
+  return sweep_rows<double>(bonds, p, over_limit, with_energy);
+}
+
+double row_bond_forces(RowBonds &bonds, const RowPointsMixed &p, std::vector<std::pair<int, int>> &over_limit,
+                       bool with_energy)
+{
+  return sweep_rows<float>(bonds, p, over_limit, with_energy);
+}
+
+void RowBonds::use_mixed_flags()
+{
+  intact_mixed.assign(intact.begin(), intact.end());
+  std::vector<double>().swap(intact);
 }
 
 }    // namespace PDEM

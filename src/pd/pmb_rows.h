@@ -22,6 +22,7 @@ struct RowOffset {
   double inv_ref_length;       // 1/xi
   double crit_stretch;         // s0: the bond breaks when s > s0 + the raise (the test of the general loop)
   double alpha;                // compression raise of the critical stretch (0: none)
+  float ref[3] = {0, 0, 0};    // mixed precision: the reference bond X_partner - X_point, the same along the row
 };
 
 struct Row {
@@ -34,9 +35,14 @@ struct RowBonds {
   std::vector<Row> rows;
   std::vector<RowOffset> offsets;
   std::vector<double> intact;    // per row slot: 1 for a bond until it breaks, then 0; 0 for a hole
+  std::vector<float> intact_mixed;    // the same for the mixed-precision sweep (then `intact` is empty)
   long nbonds = 0;               // slots that held a bond when the rows were compiled
   bool any_alpha = false;        // some offset has alpha > 0: the sweep keeps the raises
-  long size() const { return static_cast<long>(intact.size()); }
+  long size() const { return static_cast<long>(intact.size()); }    // while compiling
+  bool slot_intact(long k) const { return intact.empty() ? intact_mixed[k] != 0.0f : intact[k] != 0.0; }
+  void clear_slot(long k) { intact.empty() ? (void) (intact_mixed[k] = 0.0f) : (void) (intact[k] = 0.0); }
+  // Moves the flags to intact_mixed (after compiling, for the mixed sweep).
+  void use_mixed_flags();
 };
 
 // Per-point arrays in row numbering.
@@ -47,11 +53,26 @@ struct RowPoints {
   double *raise_next = nullptr;   // alpha: raised to max(-alpha s) over the point's intact row bonds
 };
 
+// The same in mixed precision (pair_style keyword `precision mixed`): each point's displacement
+// u = x - X from a reference position X whose differences along a row are the offsets' `ref`,
+// in single precision, forces in single precision. The stretch is computed without cancellation,
+// s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) with eta = u_partner - u_point, so its
+// error is relative to the deformation (about 1e-7 of s) and to |u| (about 6e-8 |u| / |xi|), not
+// 1e-7 of the bond's length as x_partner - x_point in single precision would give.
+struct RowPointsMixed {
+  const float *x, *y, *z;    // displacements u
+  float *fx, *fy, *fz;
+  const float *raise = nullptr;
+  float *raise_next = nullptr;
+};
+
 // Forces of every intact row bond: adds to p.fx, p.fy, p.fz (both ends) and returns the sum of
 // 1/2 k s^2 over them (0 unless with_energy). A bond stretched past s0 + min(raise_i, raise_j)
 // gets no force and its intact flag becomes 0 here; the (row, offset index) pairs where that
 // happened are reported in `over_limit` for the caller to break the bonds in its own storage.
 double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pair<int, int>> &over_limit,
+                       bool with_energy);
+double row_bond_forces(RowBonds &bonds, const RowPointsMixed &p, std::vector<std::pair<int, int>> &over_limit,
                        bool with_energy);
 
 }    // namespace PDEM

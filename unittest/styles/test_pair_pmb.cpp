@@ -14,6 +14,7 @@
 #include <numeric>
 #include <tuple>
 #include <string>
+#include <utility>
 #include <vector>
 
 using PDEM::test::LammpsSession;
@@ -167,9 +168,11 @@ TEST(PairPMB, ForcesAreMinusTheEnergyGradient)
 // an elastic run (velocity Verlet at 1/10 of the Silling-Askari limit).
 TEST(PairPMB, MomentumAndEnergyAreConserved)
 {
+  for (const std::string precision : {"double", "mixed"}) {
+  SCOPED_TRACE("precision " + precision);
   const double dx = 0.0005, delta = 3.0002 * dx;
   LammpsSession lmp;
-  lmp.run(block(dx, 8, 8, 8, fmt::format("pdem/pmb {}", delta),
+  lmp.run(block(dx, 8, 8, 8, fmt::format("pdem/pmb {} precision {}", delta, precision),
                 fmt::format("pair_coeff 1 1 E {} rho {} s0 0.02", E, rho)));
   lmp.run(R"(
 velocity all create 1.0 12345 dist gaussian mom yes units box
@@ -188,11 +191,19 @@ thermo_modify norm no
   const double m = rho * dx * dx * dx;    // every point has the same mass
   double p[3] = {0, 0, 0}, pscale = 0.0;
   for (size_t k = 0; k < v.size(); k++) p[k % 3] += m * v[k], pscale += m * std::fabs(v[k]);
-  // Round-off of a sum of N terms over N_steps steps: well below 1e-11 of sum |m v|.
-  for (double pk : p) EXPECT_NEAR(pk, 0.0, 1e-11 * pscale);
+  // Round-off of a sum of N terms over N_steps steps: well below 1e-11 of sum |m v| in double.
+  // Mixed precision sums each point's row forces in single precision: each bond's force is added
+  // to its two ends as the same float, but the two sums round differently, by up to ~6e-8 of a
+  // point's bond forces per step, errors that largely cancel between points and steps (measured:
+  // 2.7e-11 of sum |m v|); allow 1e-9, which a force not applied equally to both ends exceeds.
+  const double p_tol = precision == "double" ? 1e-11 : 1e-9;
+  for (double pk : p) EXPECT_NEAR(pk, 0.0, p_tol * pscale);
   // Energy: velocity Verlet at dt ~ dt_crit/10 keeps the energy error to ~(omega dt)^2/24 ~ 1e-3.
   const double e1 = lmp.global_compute("pe") + lmp.global_compute("ke");
   EXPECT_NEAR(e1, e0, 2e-3 * e0);
+  std::printf("precision %s: |p| / sum |m v| = %.2e %.2e %.2e, energy drift %.2e\n", precision.c_str(),
+              std::fabs(p[0]) / pscale, std::fabs(p[1]) / pscale, std::fabs(p[2]) / pscale, (e1 - e0) / e0);
+  }
 }
 
 // A bond breaks when and only when s > s0, and never heals; damage is the broken volume share.
@@ -470,6 +481,25 @@ TEST(PairPMB, OneAndTwoRanksAgree)
       });
 }
 
+namespace {
+
+// The punched block's 300-step breaking run with pair_style keywords `style_extra`: its snapshot,
+// final energy and compute pair's c_rows[rows_column] (1: bonds in rows, 2: of them in single precision).
+Snapshot punched_run(const std::string &coeff, const std::string &style_extra, int rows_column, double &pe,
+                     double &row_bonds)
+{
+  LammpsSession lmp;
+  const Snapshot snap = run_and_snapshot(lmp, punched_block("newton on", coeff, "s s s", style_extra),
+                                         fmt::format("compute rows all pair pdem/pmb\nthermo_style custom step pe "
+                                                     "c_rows[{}]\nrun 300",
+                                                     rows_column));
+  pe = lmp.thermo("pe");
+  row_bonds = lmp.global_compute("rows", rows_column - 1);
+  return snap;
+}
+
+}    // namespace
+
 // Bonds that lattice points share are evaluated in rows (vectorised, partners at constant offsets)
 // and the rest in the general list; `lattice_rows no` puts every bond in the list. Both must give
 // the same breaking run: the same damage everywhere and positions equal to round-off (the forces
@@ -478,13 +508,7 @@ TEST(PairPMB, OneAndTwoRanksAgree)
 TEST(PairPMB, LatticeRowsGiveTheListsRun)
 {
   auto punched = [](const std::string &coeff, const std::string &rows, double &pe, double &row_bonds) {
-    LammpsSession lmp;
-    const Snapshot snap = run_and_snapshot(lmp, punched_block("newton on", coeff, "s s s", "lattice_rows " + rows),
-                                           "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1]\n"
-                                           "run 300");
-    pe = lmp.thermo("pe");
-    row_bonds = lmp.global_compute("rows", 0);
-    return snap;
+    return punched_run(coeff, "lattice_rows " + rows, 1, pe, row_bonds);
   };
   // Elastic bonds, and with alpha (the rows then keep each point's compression raise too).
   for (const std::string coeff : {"", "alpha 0.25"}) {
@@ -504,6 +528,62 @@ TEST(PairPMB, LatticeRowsGiveTheListsRun)
     EXPECT_GT(in_rows, np == 1 ? 65000.0 : 40000.0) << "bonds in lattice rows";
     EXPECT_EQ(in_rows_off, 0.0) << "lattice_rows no";
   }
+}
+
+// `precision mixed` evaluates the row bonds in single precision on displacements from x0. The
+// punched block's breaking run must follow the double run: forces differ by ~1e-7 of themselves
+// (single-precision rounding of the stretch, relative to the deformation), so positions, whose
+// displacements here reach ~60 um, differ by ~1e-11 m when no break decision differs; a bond within
+// ~1e-7 of its limit may break a step earlier or later, so a few points' damage may differ and
+// positions near them by more: a bond force at s0 (c s0 V^2 = 0.13 N) missing for one step (1e-8 s)
+// moves a point (2.75e-7 kg) by f dt t / m ~ 5e-9 m over the rest of the run (t ~ 1 us; measured
+// 2.4e-9 m without alpha, 2.5e-12 m with it). Tolerances: 1e-8 m (2e-5 of the spacing; a force error
+// of 2e-4 of itself would move the punched points by more), at most 1% of the damaged points with
+// another damage, energy to 1e-5. c_rows[2] counts the bonds in single-precision rows.
+TEST(PairPMB, MixedPrecisionFollowsTheDoubleRun)
+{
+  auto punched = [](const std::string &coeff, const std::string &precision, double &pe, double &row_bonds) {
+    return punched_run(coeff, "precision " + precision, 2, pe, row_bonds);
+  };
+  for (const std::string coeff : {"", "alpha 0.25"}) {
+    SCOPED_TRACE("coefficients: '" + coeff + "'");
+    double pe_mixed = 0.0, pe_double = 0.0, rows_mixed = 0.0, rows_double = 0.0;
+    const Snapshot mixed = punched(coeff, "mixed", pe_mixed, rows_mixed);
+    const Snapshot dbl = punched(coeff, "double", pe_double, rows_double);
+    EXPECT_GT(rows_mixed, 40000.0) << "bonds in single-precision rows";
+    EXPECT_EQ(rows_double, 0.0) << "bonds in single-precision rows with precision double";
+    double worst = 0.0;
+    for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
+    int damaged = 0, differ = 0;
+    for (size_t k = 0; k < mixed.damage.size(); k++) {
+      damaged += dbl.damage[k] > 0.0;
+      differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
+    }
+    std::printf("%s: largest position difference %.3g m, %d of %d damaged points differ, pe %.3g relative\n",
+                coeff.c_str(), worst, differ, damaged, (pe_mixed - pe_double) / pe_double);
+    EXPECT_GT(damaged, 0) << "the scene must break bonds";
+    EXPECT_LE(worst, 1e-8) << "largest position difference";
+    EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
+    EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+  }
+}
+
+// Mixed precision takes each row's reference bonds from x0; where x0 is not the configuration
+// the families were built from (here the block was stretched by 0.1% with change_box before the
+// first run, x0 stayed), no bond can join a row and every bond is evaluated in the list in double.
+TEST(PairPMB, MixedPrecisionWithoutMatchingReferencePositionsKeepsTheList)
+{
+  LammpsSession lmp;
+  const Snapshot mixed = run_and_snapshot(
+      lmp, punched_block("newton on", "", "s s s", "precision mixed") + "change_box all x scale 1.001 remap\n",
+      "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1] c_rows[2]\nrun 100");
+  EXPECT_EQ(lmp.global_compute("rows", 0), 0.0) << "bonds in rows";
+  EXPECT_EQ(lmp.global_compute("rows", 1), 0.0) << "bonds in single-precision rows";
+  LammpsSession ref;
+  const Snapshot list = run_and_snapshot(
+      ref, punched_block("newton on", "", "s s s", "lattice_rows no") + "change_box all x scale 1.001 remap\n",
+      "run 100");
+  expect_same(mixed, list, 0.0, "mixed without rows against the list", false);
 }
 
 // The permanent sets of plastic bonds live in the force loop's list during a run and are saved to
@@ -537,19 +617,22 @@ TEST(PairPMB, PlasticSetsSurviveReneighbouring)
 // A run split by write_restart / read_restart continues as the unbroken run: bond states,
 // broken bonds and families come back from the restart file (and, with alpha, the per-point
 // compression raises and the coefficient).
-class PairPMBRestart : public ::testing::TestWithParam<std::string> {};
+// (coefficients, pair_style keywords).
+class PairPMBRestart : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 TEST_P(PairPMBRestart, ContinuesTheRun)
 {
-  const std::string extra = GetParam();
-  const std::string files = scratch_path("pmb" + std::to_string(extra.size()) + ".*.restart");
+  const auto [extra, style_extra] = GetParam();
+  const std::string files = scratch_path("pmb" + std::to_string(extra.size()) + "_" +
+                                         std::to_string(style_extra.size()) + ".*.restart");
   Snapshot straight;
   {
     LammpsSession lmp;
     // Written at step 150 inside one 300-step run: the straight run keeps its state in memory,
     // the restarted one has only what the file carries (the punch rebounds from ~2.5 us on, so
     // plastic bonds unload after the restart, where their sets matter).
-    straight = run_and_snapshot(lmp, punched_block("newton on", extra), "restart 150 " + files + "\nrun 300");
+    straight = run_and_snapshot(lmp, punched_block("newton on", extra, "s s s", style_extra),
+                                "restart 150 " + files + "\nrun 300");
   }
   // Reference positions of the same atoms (IDs are kept by the restart), from a fresh scene.
   std::vector<double> x0;
@@ -564,11 +647,41 @@ TEST_P(PairPMBRestart, ContinuesTheRun)
   lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve");
   lmp.run("run 150");
   // Atoms come back in another local order, so sums run in another order: round-off only.
-  expect_same(straight, snapshot(lmp, x0), 1e-13, "restart " + extra);
+  expect_same(straight, snapshot(lmp, x0), 1e-13, "restart " + extra + " " + style_extra);
+}
+
+// The precision keyword comes back from a restart file: an elastic block (nothing breaks, so the
+// rows compiled after read_restart are those of the straight run) keeps its single-precision rows
+// (c_rows[2]) and continues as the straight run, to the round-off of the list's summation order.
+TEST(PairPMB, MixedPrecisionComesBackFromARestartFile)
+{
+  const std::string files = scratch_path("pmb_mixed.*.restart");
+  const std::string elastic = "s0 2e-2";
+  Snapshot straight;
+  {
+    LammpsSession lmp;
+    straight = run_and_snapshot(lmp, punched_block("newton on", elastic, "s s s", "precision mixed"),
+                                "restart 50 " + files + "\nrun 100");
+  }
+  std::vector<double> x0;
+  {
+    LammpsSession ref;
+    ref.run(punched_block("newton on"));
+    x0 = ref.gather("x", 3);
+  }
+  LammpsSession lmp;
+  std::string file = files;
+  file.replace(file.find('*'), 1, "50");
+  lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve\n"
+          "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[2]\nrun 50");
+  EXPECT_GT(lmp.global_compute("rows", 1), 40000.0) << "bonds in single-precision rows after the restart";
+  expect_same(straight, snapshot(lmp, x0), 1e-13, "restart with precision mixed", false);
 }
 
 INSTANTIATE_TEST_SUITE_P(PairPMB, PairPMBRestart,
-                         ::testing::Values(std::string(), std::string("alpha 0.25"), std::string("s0 2e-3 yield 3e-4")));
+                         ::testing::Values(std::pair<std::string, std::string>{"", ""},
+                                           std::pair<std::string, std::string>{"alpha 0.25", ""},
+                                           std::pair<std::string, std::string>{"s0 2e-3 yield 3e-4", ""}));
 
 // alpha (Silling & Askari 2005; stock peri/pmb): a bond's critical stretch rises by alpha times the
 // compression of its ends' families, from the previous step. A chain A-B-C-D along x (spacing d,
@@ -616,6 +729,9 @@ TEST(PairPMB, BadInputGivesClearErrors)
       {"pair_style pdem/pmb 0.003 surface_correction maybe", "keyword surface_correction expects yes or no"},
       {"pair_style pdem/pmb 0.003 lattice_rows maybe", "keyword lattice_rows expects yes or no"},
       {"pair_style pdem/pmb 0.003 lattice_rows", "keyword lattice_rows needs a value"},
+      {"pair_style pdem/pmb 0.003 precision single", "keyword precision expects double or mixed, got 'single'"},
+      {"pair_style pdem/pmb 0.003 precision", "keyword precision needs a value (double or mixed)"},
+      {"pair_style pdem/pmb 0.003 precision mixed lattice_rows no", "precision mixed applies to the bonds in lattice rows"},
       {"pair_coeff 1 1 E abc rho 2200 s0 1e-3", "keyword E expects a number (Young's modulus, Pa), got 'abc'"},
       {"pair_coeff 1 1 E -1 rho 2200 s0 1e-3", "keyword E expects a positive number"},
       {"pair_coeff 1 1 E 1e9 rho 0 s0 1e-3", "keyword rho expects a positive number"},
