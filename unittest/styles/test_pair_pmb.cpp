@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <algorithm>
@@ -620,19 +621,21 @@ TEST(PairPMB, PlasticSetsSurviveReneighbouring)
 // (coefficients, pair_style keywords).
 class PairPMBRestart : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
-TEST_P(PairPMBRestart, ContinuesTheRun)
+namespace {
+
+// The punched block run for `total` steps with a restart file written at step `at`, and the same
+// run continued from that file in a new session (`after`: commands before its run; `check` sees
+// that session after it). Returns (straight, continued), keyed by the reference lattice sites.
+std::pair<Snapshot, Snapshot> straight_and_restarted(const std::string &coeff, const std::string &style_extra, int at,
+                                                     int total, const std::string &name, const std::string &after = "",
+                                                     const std::function<void(LammpsSession &)> &check = {})
 {
-  const auto [extra, style_extra] = GetParam();
-  const std::string files = scratch_path("pmb" + std::to_string(extra.size()) + "_" +
-                                         std::to_string(style_extra.size()) + ".*.restart");
+  const std::string files = scratch_path(name + ".*.restart");
   Snapshot straight;
   {
     LammpsSession lmp;
-    // Written at step 150 inside one 300-step run: the straight run keeps its state in memory,
-    // the restarted one has only what the file carries (the punch rebounds from ~2.5 us on, so
-    // plastic bonds unload after the restart, where their sets matter).
-    straight = run_and_snapshot(lmp, punched_block("newton on", extra, "s s s", style_extra),
-                                "restart 150 " + files + "\nrun 300");
+    straight = run_and_snapshot(lmp, punched_block("newton on", coeff, "s s s", style_extra),
+                                fmt::format("restart {} {}\nrun {}", at, files, total));
   }
   // Reference positions of the same atoms (IDs are kept by the restart), from a fresh scene.
   std::vector<double> x0;
@@ -643,11 +646,25 @@ TEST_P(PairPMBRestart, ContinuesTheRun)
   }
   LammpsSession lmp;
   std::string file = files;
-  file.replace(file.find('*'), 1, "150");
-  lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve");
-  lmp.run("run 150");
+  file.replace(file.find('*'), 1, std::to_string(at));
+  lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve\n" + after);
+  lmp.run(fmt::format("run {}", total - at));
+  if (check) check(lmp);
+  return {straight, snapshot(lmp, x0)};
+}
+
+}    // namespace
+
+TEST_P(PairPMBRestart, ContinuesTheRun)
+{
+  const auto [extra, style_extra] = GetParam();
+  // Written at step 150 inside one 300-step run: the straight run keeps its state in memory,
+  // the restarted one has only what the file carries (the punch rebounds from ~2.5 us on, so
+  // plastic bonds unload after the restart, where their sets matter).
+  const auto [straight, continued] = straight_and_restarted(
+      extra, style_extra, 150, 300, "pmb" + std::to_string(extra.size()) + "_" + std::to_string(style_extra.size()));
   // Atoms come back in another local order, so sums run in another order: round-off only.
-  expect_same(straight, snapshot(lmp, x0), 1e-13, "restart " + extra + " " + style_extra);
+  expect_same(straight, continued, 1e-13, "restart " + extra + " " + style_extra);
 }
 
 // The precision keyword comes back from a restart file: an elastic block (nothing breaks, so the
@@ -655,27 +672,12 @@ TEST_P(PairPMBRestart, ContinuesTheRun)
 // (c_rows[2]) and continues as the straight run, to the round-off of the list's summation order.
 TEST(PairPMB, MixedPrecisionComesBackFromARestartFile)
 {
-  const std::string files = scratch_path("pmb_mixed.*.restart");
-  const std::string elastic = "s0 2e-2";
-  Snapshot straight;
-  {
-    LammpsSession lmp;
-    straight = run_and_snapshot(lmp, punched_block("newton on", elastic, "s s s", "precision mixed"),
-                                "restart 50 " + files + "\nrun 100");
-  }
-  std::vector<double> x0;
-  {
-    LammpsSession ref;
-    ref.run(punched_block("newton on"));
-    x0 = ref.gather("x", 3);
-  }
-  LammpsSession lmp;
-  std::string file = files;
-  file.replace(file.find('*'), 1, "50");
-  lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve\n"
-          "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[2]\nrun 50");
-  EXPECT_GT(lmp.global_compute("rows", 1), 40000.0) << "bonds in single-precision rows after the restart";
-  expect_same(straight, snapshot(lmp, x0), 1e-13, "restart with precision mixed", false);
+  const auto [straight, continued] = straight_and_restarted(
+      "s0 2e-2", "precision mixed", 50, 100, "pmb_mixed",
+      "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[2]", [](LammpsSession &lmp) {
+        EXPECT_GT(lmp.global_compute("rows", 1), 40000.0) << "bonds in single-precision rows after the restart";
+      });
+  expect_same(straight, continued, 1e-13, "restart with precision mixed", false);
 }
 
 INSTANTIATE_TEST_SUITE_P(PairPMB, PairPMBRestart,
