@@ -574,16 +574,23 @@ TEST(PairPMB, MixedPrecisionFollowsTheDoubleRun)
 // first run, x0 stayed), no bond can join a row and every bond is evaluated in the list in double.
 TEST(PairPMB, MixedPrecisionWithoutMatchingReferencePositionsKeepsTheList)
 {
-  LammpsSession lmp;
-  const Snapshot mixed = run_and_snapshot(
-      lmp, punched_block("newton on", "", "s s s", "precision mixed") + "change_box all x scale 1.001 remap\n",
-      "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1] c_rows[2]\nrun 100");
-  EXPECT_EQ(lmp.global_compute("rows", 0), 0.0) << "bonds in rows";
-  EXPECT_EQ(lmp.global_compute("rows", 1), 0.0) << "bonds in single-precision rows";
-  LammpsSession ref;
-  const Snapshot list = run_and_snapshot(
-      ref, punched_block("newton on", "", "s s s", "lattice_rows no") + "change_box all x scale 1.001 remap\n",
-      "run 100");
+  // One session at a time: LAMMPS 4Feb2025 does not register a plugin's styles in a second
+  // instance while the first one lives.
+  Snapshot mixed, list;
+  {
+    LammpsSession lmp;
+    mixed = run_and_snapshot(
+        lmp, punched_block("newton on", "", "s s s", "precision mixed") + "change_box all x scale 1.001 remap\n",
+        "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1] c_rows[2]\nrun 100");
+    EXPECT_EQ(lmp.global_compute("rows", 0), 0.0) << "bonds in rows";
+    EXPECT_EQ(lmp.global_compute("rows", 1), 0.0) << "bonds in single-precision rows";
+  }
+  {
+    LammpsSession ref;
+    list = run_and_snapshot(
+        ref, punched_block("newton on", "", "s s s", "lattice_rows no") + "change_box all x scale 1.001 remap\n",
+        "run 100");
+  }
   expect_same(mixed, list, 0.0, "mixed without rows against the list", false);
 }
 
