@@ -1004,21 +1004,35 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   const int *const rest = rest_bonds.data();
   if (ROWS && rest_copies_stale) copy_rest_bonds();
   ListedBond *const walk = ROWS ? rest_copies.data() : list;
+  // A point's bonds in two passes: their geometry first (partner loads and square roots, no
+  // branches, so that the CPU overlaps them across bonds), then the bond law. In one pass the
+  // loop waited on each bond's load and square root in turn: 15 ns per bond against 2.8 in rows.
+  const int widest = bonds->max_partners;    // a point lists at most its family
+  bond_geometry.resize(5 * static_cast<size_t>(widest));
+  double *const gdx = bond_geometry.data(), *const gdy = gdx + widest, *const gdz = gdy + widest,
+                *const gr = gdz + widest, *const gs = gr + widest;
 
   for (int i = 0; i < nlocal; i++) {
     const int end = first[i + 1];
     if (first[i] == end) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const ListedBond *const own = walk + first[i];
+    const int nown = end - first[i];
+    for (int g = 0; g < nown; g++) {
+      const int j = own[g].j;
+      const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi, dz = x[3 * j + 2] - zi;
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      gdx[g] = dx, gdy[g] = dy, gdz[g] = dz, gr[g] = r;
+      gs[g] = laws::stretch_from_inverse(r, own[g].inv_ref_length);
+    }
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
     // i's next raise in a register: the stores to s0_next[j] (j != i) would otherwise reload it.
     double raise_next_i = ALPHA ? s0_next[i] : 0.0;
     for (int q = first[i]; q < end; q++) {
       const int b = ROWS ? rest[q] : q;
       ListedBond &bond = walk[q];
-      const int j = bond.j;
-      const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi, dz = x[3 * j + 2] - zi;
-      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double s = laws::stretch_from_inverse(r, bond.inv_ref_length);
+      const int j = bond.j, g = q - first[i];
+      const double dx = gdx[g], dy = gdy[g], dz = gdz[g], r = gr[g], s = gs[g];
       if (ALPHA) {
         if (bond.stiffness_length == 0.0) continue;    // broken
         const double raise = -alpha[type[i]][type[j]] * s;

@@ -127,6 +127,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   // authority: a bond broken by the rest loop is broken there and copied back; any other change
   // (a step on the list kernels, re-resolved ghost partners) marks the copies stale.
   std::vector<ListedBond> rest_copies;
+  std::vector<double> bond_geometry;    // eval(): one point's bonds, d_x | d_y | d_z | r | s
   bool rest_copies_stale = false;
   void copy_rest_bonds();
   std::vector<double> row_coords, row_forces;  // x | y | z blocks in row numbering
