@@ -290,8 +290,8 @@ void PairPMB::init_style()
   if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", bonds_fix_id);
   if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
   if (mixed_precision && any_plastic && comm->me == 0)
-    error->warning(FLERR, "pair_style pdem/pmb: precision mixed has no effect with plastic bonds (yield): they "
-                          "are not evaluated in lattice rows");
+    error->warning(FLERR, "pair_style pdem/pmb: precision mixed has no effect with plastic bonds (yield): with "
+                          "them no bond is evaluated in lattice rows");
   bonds->listed_state_saver = [this](bool run_end) {
     save_plastic_sets();
     // alpha: where the points were at the run's last evaluation (x does not change after it), for
@@ -580,9 +580,11 @@ void PairPMB::compile_rows()
     return std::fabs(length * bond.inv_ref_length - 1.0) <= same_reference;
   };
   std::vector<int> later_first(nlocal + 1, 0);
+  long local_bonds = 0;    // intact local-local bonds, candidates or not: what rows must carry half of
   for (int i = 0; i < nlocal; i++)
     for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
       const ListedBond &bond = bond_list[b];
+      local_bonds += bond.slot_j != ghost_slot && bond.stiffness_length != 0.0;
       if (!row_candidate(i, bond)) continue;
       later_first[std::min(row_number[i], row_number[bond.j]) + 1]++;
     }
@@ -705,7 +707,7 @@ void PairPMB::compile_rows()
   }
   // Rows pay off when they carry most bonds: otherwise (a body broken into pieces, atoms not in
   // lattice order) the list alone is faster than rows plus a list reached through an index.
-  if (2 * row_bond_count < later_first[nlocal]) return no_rows();
+  if (2 * row_bond_count < local_bonds) return no_rows();
   row_bonds.nbonds = row_bond_count;
   if (mixed) row_bonds.use_mixed_flags();
   rows_active = true;
@@ -726,6 +728,17 @@ void PairPMB::copy_rest_bonds()
   for (size_t q = 0; q < rest_bonds.size(); q++) rest_copies[q] = bond_list[rest_bonds[q]];
   rest_copies_stale = false;
 }
+
+// v in Real, beyond Real's range as +-infinity (atom style peri starts s0 at DBL_MAX, which a
+// plain conversion to float leaves undefined).
+namespace {
+template <class Real> Real saturated(double v)
+{
+  constexpr double top = std::numeric_limits<Real>::max();
+  return v > top ? std::numeric_limits<Real>::infinity() : v < -top ? -std::numeric_limits<Real>::infinity()
+                                                                    : static_cast<Real>(v);
+}
+}    // namespace
 
 // The row sweep on copies in row numbering: positions (double) or displacements from the anchors
 // (mixed), forces added back to atom->f, alpha's raises into s0_next.
@@ -755,7 +768,7 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
   if (row_bonds.any_alpha) {
     Real *raise = Z + n, *raise_next = raise + n;
     for (int k = 0; k < n; k++)
-      raise[k] = static_cast<Real>(atom->s0[row_point[k]]), raise_next[k] = -std::numeric_limits<Real>::infinity();
+      raise[k] = saturated<Real>(atom->s0[row_point[k]]), raise_next[k] = -std::numeric_limits<Real>::infinity();
     points.raise = raise, points.raise_next = raise_next;
   }
   const double energy = row_bond_forces(row_bonds, points, rows_over_limit, with_energy);
