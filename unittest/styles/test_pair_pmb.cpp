@@ -679,8 +679,7 @@ TEST(PairPMB, PlasticSetsSurviveReneighbouring)
 // A run split by write_restart / read_restart continues as the unbroken run: bond states,
 // broken bonds and families come back from the restart file (and, with alpha, the per-point
 // compression raises and the coefficient).
-// (coefficients, pair_style keywords).
-class PairPMBRestart : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
+class PairPMBRestart : public ::testing::TestWithParam<std::string> {};
 
 namespace {
 
@@ -718,14 +717,14 @@ std::pair<Snapshot, Snapshot> straight_and_restarted(const std::string &coeff, c
 
 TEST_P(PairPMBRestart, ContinuesTheRun)
 {
-  const auto [extra, style_extra] = GetParam();
+  const std::string extra = GetParam();
   // Written at step 150 inside one 300-step run: the straight run keeps its state in memory,
   // the restarted one has only what the file carries (the punch rebounds from ~2.5 us on, so
   // plastic bonds unload after the restart, where their sets matter).
   const auto [straight, continued] = straight_and_restarted(
-      extra, style_extra, 150, 300, "pmb" + std::to_string(extra.size()) + "_" + std::to_string(style_extra.size()));
+      extra, "", 150, 300, "pmb" + std::to_string(extra.size()));
   // Atoms come back in another local order, so sums run in another order: round-off only.
-  expect_same(straight, continued, 1e-13, "restart " + extra + " " + style_extra);
+  expect_same(straight, continued, 1e-13, "restart " + extra);
 }
 
 // The precision keyword comes back from a restart file: an elastic block (nothing breaks, so the
@@ -742,9 +741,7 @@ TEST(PairPMB, MixedPrecisionComesBackFromARestartFile)
 }
 
 INSTANTIATE_TEST_SUITE_P(PairPMB, PairPMBRestart,
-                         ::testing::Values(std::pair<std::string, std::string>{"", ""},
-                                           std::pair<std::string, std::string>{"alpha 0.25", ""},
-                                           std::pair<std::string, std::string>{"s0 2e-3 yield 3e-4", ""}));
+                         ::testing::Values(std::string(), std::string("alpha 0.25"), std::string("s0 2e-3 yield 3e-4")));
 
 // alpha (Silling & Askari 2005; stock peri/pmb): a bond's critical stretch rises by alpha times the
 // compression of its ends' families, from the previous step. A chain A-B-C-D along x (spacing d,
