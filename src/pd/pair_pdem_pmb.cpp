@@ -477,6 +477,7 @@ void PairPMB::compile_bond_list()
   bond_list.clear();
   listed_plastic_set.clear();
   unresolved_partners.clear();
+  ghost_listed.clear();
   first_bond.assign(nlocal + 1, 0);
   for (int i = 0; i < nlocal; i++) {
     first_bond[i] = static_cast<int>(bond_list.size());
@@ -505,6 +506,8 @@ void PairPMB::compile_bond_list()
           error->one(FLERR, "Pair pdem/pmb: bond {}-{} is missing from the family of atom {}", tag[i], tag[j],
                      tag[j]);
         bond.slot_j = static_cast<std::uint16_t>(mirror);
+      } else {
+        ghost_listed.emplace_back(i, static_cast<int>(bond_list.size()));
       }
       const double r0 = bonds->ref_length[i][p];
       const double beta = partial_volume
@@ -832,16 +835,13 @@ bool PairPMB::refresh_ghost_partners()
   if (static_cast<int>(listed_tags.size()) != nlocal) return false;
   if (!std::equal(listed_tags.begin(), listed_tags.end(), atom->tag)) return false;
   if (!std::equal(listed_images.begin(), listed_images.end(), atom->image)) return false;
-  for (int i = 0; i < nlocal; i++) {
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
-      ListedBond &bond = bond_list[b];
-      if (bond.slot_j != ghost_slot) continue;
-      const int mapped = local_index_of(bonds->partner[i][bond.slot_i]);
-      if (mapped < 0) return false;
-      const int j = domain->closest_image(i, mapped);
-      if (j < nlocal) return false;
-      bond.j = j;
-    }
+  for (const auto &[i, b] : ghost_listed) {
+    ListedBond &bond = bond_list[b];
+    const int mapped = local_index_of(bonds->partner[i][bond.slot_i]);
+    if (mapped < 0) return false;
+    const int j = domain->closest_image(i, mapped);
+    if (j < nlocal) return false;
+    bond.j = j;
   }
   return true;
 }
@@ -1362,7 +1362,7 @@ double PairPMB::bond_list_bytes() const
 {
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
-      bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
+      bytes(ghost_listed) + bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
       bytes(row_bonds.intact_mixed) +
       bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
       bytes(rest_copies) +

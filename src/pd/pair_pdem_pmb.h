@@ -143,6 +143,9 @@ class PairPMB : public LAMMPS_NS::Pair {
   void clear_row_bond(int i, int j);
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
   std::vector<LAMMPS_NS::imageint> listed_images;
+  // (point, index into bond_list) of each listed bond to a ghost: what refresh_ghost_partners()
+  // re-resolves, without walking the whole list (20 ms per re-neighbouring on the benchmark).
+  std::vector<std::pair<int, int>> ghost_listed;
   bool list_stale = true;
   LAMMPS_NS::bigint list_generation = 0, breaks_here = 0;    // for stable_time_step()'s cache
   LAMMPS_NS::bigint cached_generation = -1, cached_breaks = -1;
