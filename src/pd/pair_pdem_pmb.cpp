@@ -272,6 +272,7 @@ void PairPMB::init_style()
   any_plastic = false;
   any_alpha = false;
   max_crit_stretch = 0.0;
+  warned_far_from_shift = false;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
       if (setflag[i][j] || (setflag[i][i] && setflag[j][j])) {
@@ -604,8 +605,16 @@ void PairPMB::compile_rows()
   for (int k = 0; k < nlocal; k++) std::sort(later.begin() + later_first[k], later.begin() + later_first[k + 1]);
 
   // Reference lengths come from lattice coordinates, whose differences round differently at
-  // different positions: bonds alike to 1e-12 are the same bond (a row takes its first point's).
-  auto alike = [](double u, double v) { return std::fabs(u - v) <= 1e-12 * std::fabs(u); };
+  // different positions, by some eps |x| (a block moved 1 m by displace_atoms: 7e-12 of its 1.7 mm
+  // bonds, ~50 eps |x| / xi): bonds alike to 256 eps |x| / xi, or to 1e-12, are the same bond (a
+  // row takes its first point's; the list's own stretches carry that rounding too).
+  double coord_scale = 0.0;
+  for (int d = 0; d < 3; d++)
+    coord_scale = std::max({coord_scale, std::fabs(domain->boxlo[d]), std::fabs(domain->boxhi[d])});
+  auto alike = [coord_scale](double u, double v, double inv_length) {
+    const double rounding = 256.0 * std::numeric_limits<double>::epsilon() * coord_scale * inv_length;
+    return std::fabs(u - v) <= std::max(1e-12, rounding) * std::fabs(u);
+  };
   // alpha of the bond from point k (row numbering) to point k + offset.
   auto bond_alpha = [&](int k, int offset) {
     return any_alpha ? alpha[type[row_point[k]]][type[row_point[k + offset]]] : 0.0;
@@ -645,8 +654,8 @@ void PairPMB::compile_rows()
       const ListedBond &q = bond_list[b];
       if (a < table.size() && table[a].offset == offset) {
         const ListedBond &p = *table[a].bond;
-        if (p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length) ||
-            !alike(p.inv_ref_length, q.inv_ref_length) || table[a].alpha != bond_alpha(k, offset) ||
+        if (p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length, p.inv_ref_length) ||
+            !alike(p.inv_ref_length, q.inv_ref_length, p.inv_ref_length) || table[a].alpha != bond_alpha(k, offset) ||
             (mixed && !same_step(k, table[a])))
           return false;
         merged.push_back(table[a++]);
@@ -760,9 +769,9 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
     const int i = row_point[k];
     if constexpr (mixed) {
       const double *anchor = &row_anchor[3 * static_cast<size_t>(k)];
-      X[k] = static_cast<float>(x[3 * i] - anchor[0]);
-      Y[k] = static_cast<float>(x[3 * i + 1] - anchor[1]);
-      Z[k] = static_cast<float>(x[3 * i + 2] - anchor[2]);
+      X[k] = static_cast<float>(x[3 * i] - anchor[0] - row_shift[0]);
+      Y[k] = static_cast<float>(x[3 * i + 1] - anchor[1] - row_shift[1]);
+      Z[k] = static_cast<float>(x[3 * i + 2] - anchor[2] - row_shift[2]);
     } else {
       X[k] = x[3 * i], Y[k] = x[3 * i + 1], Z[k] = x[3 * i + 2];
     }
@@ -783,6 +792,49 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
     for (int k = 0; k < n; k++)
       s0_next[row_point[k]] = std::max(s0_next[row_point[k]], static_cast<double>(points.raise_next[k]));
   return energy;
+}
+
+// Mixed precision keeps ~7 digits of each displacement (pd/pmb_rows.h): the stretch error is
+// about 1.2e-7 |u| / |xi| (both ends rounded), so a body that moved far as a whole would lose its
+// stretches. At each re-neighbouring the common shift moves to this rank's mean displacement, in
+// steps of 1/64 horizon (a run continued from a restart file then finds the shift of the straight
+// run, unless the mean crossed a step in between; a body at rest keeps the shift 0). Points
+// with intact bonds that stay far from it (bodies that moved apart, or one that turned) make the
+// error exceed 1% of the smallest critical stretch: a warning, once per run. Collective.
+void PairPMB::recentre_rows()
+{
+  double far = 0.0, xi_min = HUGE_VAL, s0_min = HUGE_VAL;
+  const int n = static_cast<int>(row_point.size());
+  if (rows_active && n > 0) {
+    const double *x = atom->x[0];
+    double mean[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < n; k++)
+      for (int d = 0; d < 3; d++) mean[d] += x[3 * row_point[k] + d] - row_anchor[3 * static_cast<size_t>(k) + d];
+    const double step = horizon / 64.0;
+    for (int d = 0; d < 3; d++) row_shift[d] = step * std::round(mean[d] / n / step);
+    for (const Row &row : row_bonds.rows)
+      for (int k = row.start; k < row.start + row.length; k++) {
+        const int i = row_point[k];
+        if (bonds->broken_volume[i] >= (1.0 - 1e-9) * bonds->family_volume[i]) continue;    // no intact bond
+        for (int d = 0; d < 3; d++)
+          far = std::max(far, std::fabs(x[3 * i + d] - row_anchor[3 * static_cast<size_t>(k) + d] - row_shift[d]));
+      }
+    for (const RowOffset &o : row_bonds.offsets)
+      xi_min = std::min(xi_min, 1.0 / o.inv_ref_length), s0_min = std::min(s0_min, o.crit_stretch);
+  }
+  if (warned_far_from_shift) return;
+  constexpr double rounding = 1.2e-7;    // 2 x 2^-24: both ends' displacements rounded to float
+  double share[2] = {xi_min < HUGE_VAL && s0_min < HUGE_VAL ? rounding * far / xi_min / s0_min : 0.0, far},
+         worst[2] = {0.0, 0.0};
+  MPI_Allreduce(share, worst, 2, MPI_DOUBLE, MPI_MAX, world);
+  if (worst[0] <= 0.01) return;
+  warned_far_from_shift = true;
+  if (comm->me == 0)
+    error->warning(FLERR, "pair_style pdem/pmb precision mixed: step {}: points with intact bonds moved up to {:.3g} m "
+                          "more than their rank's mean displacement (bodies moving apart or turning); their "
+                          "single-precision stretches may be off by {:.2g} of the smallest critical stretch: use "
+                          "precision double",
+                   update->ntimestep, worst[1], worst[0]);
 }
 
 // The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
@@ -1193,6 +1245,7 @@ void PairPMB::compute(int eflag, int vflag)
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
   else if (neighbor->ago == 0) rest_copies_stale = true;    // ghost partners re-resolved in the list
   if (list_may_change) {
+    if (mixed_precision) recentre_rows();
     resolve_missing_partners();
     bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
   }

@@ -648,6 +648,64 @@ TEST(PairPMB, MixedPrecisionFollowsPointsThroughAPeriodicBoundary)
   EXPECT_LE(worst, 1e-8) << "largest position difference";
 }
 
+// Single-precision displacements keep ~7 digits of |u| (pd/pmb_rows.h). Here the punched block is
+// moved by 1 m before its first run (the families are built there; x0 stays where the atoms were
+// created), so every displacement from x0 is ~1 m, whose float rounding (6e-8 m) is a quarter of a
+// bond's elongation at s0 (0.5 mm x 5e-4 = 2.5e-7 m): counted from x0 the stretches would be off by
+// up to 2.4e-4, half of s0 (checked: without the shift 859 of the 1,357 damaged points differ and
+// positions by 2.7e-6 m; with it 0 and 2.4e-9 m, as without the move).
+// The rows subtract the rank's mean displacement, so the run must follow the double run with the
+// tolerances of MixedPrecisionFollowsTheDoubleRun (3e-8 m, 1% of damaged points, energy 1e-5),
+// without a warning. Moving its bottom half instead (two bodies 1 m apart, no bond between them,
+// both on each rank where 2 ranks split the block along x) leaves every point ~0.5 m from its rank's
+// mean: that run must warn (once) that its stretches may be off.
+TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
+{
+  auto moved = [](const std::string &group, const std::string &precision, double &pe, const std::string &log) {
+    LammpsSession lmp;
+    const std::string scene = punched_block("newton on", "", "s s s", "precision " + precision) +
+        "region half block INF INF INF INF INF 3.5\ngroup half region half\n" +
+        fmt::format("displace_atoms {} move 0 1.0 0 units box\n", group);
+    const Snapshot snap = run_and_snapshot(
+        lmp, scene, fmt::format("compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[2]\nlog {}\n"
+                                "run 300\nlog none", log));
+    pe = lmp.thermo("pe");
+    EXPECT_GT(precision == "mixed" ? lmp.global_compute("rows", 1) : 1.0, 0.0) << "bonds in single-precision rows";
+    return snap;
+  };
+  auto warnings = [](const std::string &log) {
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    size_t count = 0;
+    for (size_t at = text.find("precision mixed: step"); at != std::string::npos;
+         at = text.find("precision mixed: step", at + 1))
+      count++;
+    return count;
+  };
+  const bool root = LammpsSession::world_rank() == 0;
+  double pe_mixed = 0.0, pe_double = 0.0;
+  const std::string log_mixed = scratch_path("far_mixed.log"), log_apart = scratch_path("far_apart.log");
+  const Snapshot mixed = moved("all", "mixed", pe_mixed, log_mixed);
+  const Snapshot dbl = moved("all", "double", pe_double, scratch_path("far_double.log"));
+  double worst = 0.0;
+  int damaged = 0, differ = 0;
+  for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
+  for (size_t k = 0; k < mixed.damage.size(); k++) {
+    damaged += dbl.damage[k] > 0.0;
+    differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
+  }
+  std::printf("moved 1 m: largest position difference %.3g m, %d of %d damaged points differ\n", worst, differ,
+              damaged);
+  EXPECT_GT(damaged, 0) << "the scene must break bonds";
+  EXPECT_LE(worst, 3e-8) << "largest position difference";
+  EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
+  EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+  if (root) EXPECT_EQ(warnings(log_mixed), 0u) << "one body moved as a whole needs no warning";
+  double pe_apart = 0.0;
+  moved("half", "mixed", pe_apart, log_apart);
+  if (root) EXPECT_EQ(warnings(log_apart), 1u) << "two bodies 1 m apart: warned once";
+}
+
 // The permanent sets of plastic bonds live in the force loop's list during a run and are saved to
 // the family storage before atoms move. The block slides through its periodic x boundary at
 // 250 m/s (1.5 spacings in the run): re-neighboured every 10 steps, points wrap and the list is
