@@ -8,7 +8,11 @@ stock/ours, for 1 and 2 MPI ranks: ours as the stock material, without alpha, wi
 row loop (PDEM_ROWS_PORTABLE=1, no AVX2/FMA copy), with partial volumes, and with the row bonds in
 single precision (precision mixed, with and without alpha). Not part of the tests.
 
-usage: tools/bench_pmb.py [--steps N] [--stock-steps N] [--ranks 1,2]
+--repeat N runs every configuration N times, round by round (stock, ours, ... then again), and
+reports each one's fastest run, with the spread of its runs: on a shared or virtual machine whose
+speed drifts over minutes, the best of interleaved runs compares like with like.
+
+usage: tools/bench_pmb.py [--steps N] [--stock-steps N] [--ranks 1,2] [--repeat N]
 """
 import argparse
 import os
@@ -47,29 +51,41 @@ def main():
     ap.add_argument("--steps", type=int, default=200, help="steps of each pdem/pmb run")
     ap.add_argument("--stock-steps", type=int, default=30, help="steps of each stock run (~0.4 s each)")
     ap.add_argument("--ranks", default="1,2")
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each configuration, interleaved; the best is shown")
     args = ap.parse_args()
     # The stock deck's bond count (|xi| <= delta, as pdem/pmb with partial_volume no) is taken from ours.
+    configs = [
+        ("peri/pmb (stock)", "in.stock_peri_cylinder", [], None),
+        ("pdem/pmb (stock material)", "in.pdem_pmb_cylinder", ["-var", "pv", "no"], None),
+        ("pdem/pmb alpha 0", "in.pdem_pmb_cylinder", ["-var", "pv", "no", "-var", "alpha", "0"], None),
+        ("pdem/pmb portable loop", "in.pdem_pmb_cylinder", ["-var", "pv", "no"], {"PDEM_ROWS_PORTABLE": "1"}),
+        ("pdem/pmb partial_volume yes", "in.pdem_pmb_cylinder", ["-var", "pv", "yes"], None),
+        ("pdem/pmb precision mixed", "in.pdem_pmb_cylinder", ["-var", "pv", "no", "-var", "precision", "mixed"], None),
+        ("pdem/pmb mixed, alpha 0", "in.pdem_pmb_cylinder",
+         ["-var", "pv", "no", "-var", "alpha", "0", "-var", "precision", "mixed"], None),
+    ]
+    spread = args.repeat > 1
     print(f"{'ranks':>5} {'style':<28} {'s/step':>9} {'pair s/step':>11} {'bond upd/s':>11} "
-          f"{'B/bond':>7} {'stock/ours':>10}")
+          f"{'B/bond':>7} {'stock/ours':>10}" + (f" {'runs s/step (min-max)':>22}" if spread else ""))
     for ranks in [int(r) for r in args.ranks.split(",")]:
-        stock = run("in.stock_peri_cylinder", args.stock_steps, ranks)
-        ours = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no"])
-        no_alpha = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no", "-var", "alpha", "0"])
-        portable = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no"], {"PDEM_ROWS_PORTABLE": "1"})
-        ours_pv = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "yes"])
-        mixed = run("in.pdem_pmb_cylinder", args.steps, ranks, ["-var", "pv", "no", "-var", "precision", "mixed"])
-        mixed_no_alpha = run("in.pdem_pmb_cylinder", args.steps, ranks,
-                             ["-var", "pv", "no", "-var", "alpha", "0", "-var", "precision", "mixed"])
-        nb = ours["bonds"]
-        rows = [("peri/pmb (stock)", stock, nb), ("pdem/pmb (stock material)", ours, nb),
-                ("pdem/pmb alpha 0", no_alpha, nb), ("pdem/pmb portable loop", portable, nb),
-                ("pdem/pmb partial_volume yes", ours_pv, ours_pv["bonds"]),
-                ("pdem/pmb precision mixed", mixed, nb), ("pdem/pmb mixed, alpha 0", mixed_no_alpha, nb)]
-        for name, r, bonds in rows:
+        runs = {name: [] for name, *_ in configs}
+        for _ in range(args.repeat):
+            for name, deck, extra, env in configs:
+                steps = args.stock_steps if deck == "in.stock_peri_cylinder" else args.steps
+                runs[name].append(run(deck, steps, ranks, extra, env))
+        best = {name: min(r, key=lambda x: x["step_s"]) for name, r in runs.items()}
+        stock = best["peri/pmb (stock)"]
+        nb = best["pdem/pmb (stock material)"]["bonds"]
+        for name, *_ in configs:
+            r = best[name]
+            bonds = r["bonds"] if name == "pdem/pmb partial_volume yes" else nb
             rate = bonds / r["step_s"] if bonds else float("nan")
             bpb = f"{r['bytes_per_bond']:.1f}" if r["bytes_per_bond"] else "-"
             ratio = stock["step_s"] / r["step_s"]
-            print(f"{ranks:>5} {name:<28} {r['step_s']:9.4f} {r['pair_s']:11.4f} {rate:11.3e} {bpb:>7} {ratio:10.1f}")
+            times = [x["step_s"] for x in runs[name]]
+            extra_col = f" {min(times):10.4f}-{max(times):.4f}" if spread else ""
+            print(f"{ranks:>5} {name:<28} {r['step_s']:9.4f} {r['pair_s']:11.4f} {rate:11.3e} {bpb:>7} {ratio:10.1f}"
+                  + extra_col)
     print("bond upd/s counts each bond once per step (a bond has two ends); timings are wall clock on this machine.")
 
 

@@ -649,14 +649,16 @@ TEST(PairPMB, MixedPrecisionFollowsPointsThroughAPeriodicBoundary)
 }
 
 // Single-precision displacements keep ~7 digits of |u| (pd/pmb_rows.h). Here the punched block is
-// moved by 1 m before its first run (the families are built there; x0 stays where the atoms were
+// moved by 1 m along x before its first run (the families are built there; x0 stays where the atoms were
 // created), so every displacement from x0 is ~1 m, whose float rounding (6e-8 m) is a quarter of a
 // bond's elongation at s0 (0.5 mm x 5e-4 = 2.5e-7 m): counted from x0 the stretches would be off by
 // up to 2.4e-4, half of s0 (checked: without the shift 859 of the 1,357 damaged points differ and
 // positions by 2.7e-6 m; with it 0 and 2.4e-9 m, as without the move).
 // The rows subtract the rank's mean displacement, so the run must follow the double run with the
 // tolerances of MixedPrecisionFollowsTheDoubleRun (3e-8 m, 1% of damaged points, energy 1e-5),
-// without a warning. Moving its bottom half instead (two bodies 1 m apart, no bond between them,
+// without a warning; in both precisions most bonds must be in rows (along x, 1 m from the origin,
+// the lengths of like bonds differ by 7e-12: with a tolerance of 1e-12 no row formed). Moving the
+// block's bottom half by 1 m along y instead (two bodies 1 m apart, no bond between them,
 // both on each rank where 2 ranks split the block along x) leaves every point ~0.5 m from its rank's
 // mean: that run must warn (once) that its stretches may be off.
 TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
@@ -665,12 +667,14 @@ TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
     LammpsSession lmp;
     const std::string scene = punched_block("newton on", "", "s s s", "precision " + precision) +
         "region half block INF INF INF INF INF 3.5\ngroup half region half\n" +
-        fmt::format("displace_atoms {} move 0 1.0 0 units box\n", group);
+        fmt::format("displace_atoms {} move {} units box\n", group, group == "all" ? "1.0 0 0" : "0 1.0 0");
     const Snapshot snap = run_and_snapshot(
-        lmp, scene, fmt::format("compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[2]\nlog {}\n"
-                                "run 300\nlog none", log));
+        lmp, scene, fmt::format("compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1] c_rows[2]\n"
+                                "log {}\nrun 300\nlog none", log));
     pe = lmp.thermo("pe");
-    EXPECT_GT(precision == "mixed" ? lmp.global_compute("rows", 1) : 1.0, 0.0) << "bonds in single-precision rows";
+    // Rows form 1 m from the origin too (reference lengths alike to the coordinates' rounding):
+    // most of the block's 82,841 bonds (fewer for two bodies; 37,665 of them on 2 ranks).
+    EXPECT_GT(lmp.global_compute("rows", precision == "mixed" ? 1 : 0), 30000.0) << "bonds in rows (" << precision << ")";
     return snap;
   };
   auto warnings = [](const std::string &log) {
