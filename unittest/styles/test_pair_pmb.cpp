@@ -673,8 +673,14 @@ TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
                                 "log {}\nrun 300\nlog none", log));
     pe = lmp.thermo("pe");
     // Rows form 1 m from the origin too (reference lengths alike to the coordinates' rounding):
-    // most of the block's 82,841 bonds (fewer for two bodies; 37,665 of them on 2 ranks).
-    EXPECT_GT(lmp.global_compute("rows", precision == "mixed" ? 1 : 0), 30000.0) << "bonds in rows (" << precision << ")";
+    // on 1 rank most of the block's 82,841 bonds (fewer for two bodies); on 2 ranks the rows where
+    // the ranks meet have holes, and on the rank whose rows start there too few bonds (under half)
+    // form rows in this 17-plane block to keep them: 20,248 bonds in rows (45,846 unmoved, where
+    // the split falls one plane over). Without the tolerance no bond was in a row.
+    int np = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &np);
+    EXPECT_GT(lmp.global_compute("rows", precision == "mixed" ? 1 : 0), np == 1 ? 60000.0 : 15000.0)
+        << "bonds in rows (" << precision << ")";
     return snap;
   };
   auto warnings = [](const std::string &log) {
