@@ -495,21 +495,14 @@ void PairPMB::compile_bond_list()
         unresolved_partners.emplace_back(i, p);
         continue;
       }
-      const int j = domain->closest_image(i, mapped);
+      // The only copy of the partner here needs no search for the closest (closest_image would return it).
+      const int j = atom->sametag[mapped] < 0 ? mapped : domain->closest_image(i, mapped);
       if (j < nlocal && j < i) continue;    // listed from j's side
       ListedBond bond;
       bond.j = j;
       bond.slot_i = static_cast<std::uint16_t>(p);
-      bond.slot_j = ghost_slot;
-      if (j < nlocal) {
-        const int mirror = bonds->find_partner(j, tag[i]);
-        if (mirror < 0)
-          error->one(FLERR, "Pair pdem/pmb: bond {}-{} is missing from the family of atom {}", tag[i], tag[j],
-                     tag[j]);
-        bond.slot_j = static_cast<std::uint16_t>(mirror);
-      } else {
-        ghost_listed.emplace_back(i, static_cast<int>(bond_list.size()));
-      }
+      bond.slot_j = ghost_slot;    // for a local partner: set below
+      if (j >= nlocal) ghost_listed.emplace_back(i, static_cast<int>(bond_list.size()));
       const double r0 = bonds->ref_length[i][p];
       const double beta = partial_volume
           ? laws::partial_volume_factor(r0, horizon, 0.5 * (spacing[i] + spacing[j]))
@@ -523,6 +516,26 @@ void PairPMB::compile_bond_list()
     }
   }
   first_bond[nlocal] = static_cast<int>(bond_list.size());
+  // Each local bond's slot in its partner's family. Families are sorted by partner ID and the
+  // points that list a bond to j, taken in ID order, come in that order: a cursor per point walks
+  // its family once (a binary search per bond was a third of this compile).
+  std::vector<int> by_tag(nlocal), cursor(nlocal, 0);
+  std::iota(by_tag.begin(), by_tag.end(), 0);
+  std::sort(by_tag.begin(), by_tag.end(), [tag](int a, int b) { return tag[a] < tag[b]; });
+  for (const int i : by_tag)
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      ListedBond &bond = bond_list[b];
+      const int j = bond.j;
+      if (j >= nlocal) continue;
+      const tagint *family = bonds->partner[j];
+      const int n = bonds->npartner[j];
+      int c = cursor[j];
+      while (c < n && family[c] < tag[i]) c++;
+      if (c == n || family[c] != tag[i])
+        error->one(FLERR, "Pair pdem/pmb: bond {}-{} is missing from the family of atom {}", tag[i], tag[j], tag[j]);
+      bond.slot_j = static_cast<std::uint16_t>(c);
+      cursor[j] = c + 1;
+    }
   list_generation++;
   listed_tags.assign(tag, tag + nlocal);
   listed_images.assign(atom->image, atom->image + nlocal);
@@ -602,7 +615,10 @@ void PairPMB::compile_rows()
       const int ki = row_number[i], kj = row_number[bond.j];
       later[fill[std::min(ki, kj)]++] = {std::abs(kj - ki), b};
     }
-  for (int k = 0; k < nlocal; k++) std::sort(later.begin() + later_first[k], later.begin() + later_first[k + 1]);
+  // Mostly in order already (a point's family is sorted by partner ID, and IDs give row numbers).
+  for (int k = 0; k < nlocal; k++)
+    if (!std::is_sorted(later.begin() + later_first[k], later.begin() + later_first[k + 1]))
+      std::sort(later.begin() + later_first[k], later.begin() + later_first[k + 1]);
 
   // Reference lengths come from lattice coordinates, whose differences round differently at
   // different positions, by some eps |x| (a block moved 1 m by displace_atoms: 7e-12 of its 1.7 mm
@@ -612,6 +628,7 @@ void PairPMB::compile_rows()
   for (int d = 0; d < 3; d++)
     coord_scale = std::max({coord_scale, std::fabs(domain->boxlo[d]), std::fabs(domain->boxhi[d])});
   auto alike = [coord_scale](double u, double v, double inv_length) {
+    if (u == v) return true;
     const double rounding = 256.0 * std::numeric_limits<double>::epsilon() * coord_scale * inv_length;
     return std::fabs(u - v) <= std::max(1e-12, rounding) * std::fabs(u);
   };
@@ -644,47 +661,62 @@ void PairPMB::compile_rows()
     return true;
   };
   std::vector<Slot> table, merged;
-  // Merges point k's bonds into `table` (into `merged`); false if a shared offset's constants differ.
+  // Point k's bond q at the slot's offset has the row's constants.
+  auto same_constants = [&](int k, const Slot &slot, const ListedBond &q) {
+    const ListedBond &p = *slot.bond;
+    return p.crit_stretch == q.crit_stretch && alike(p.stiffness_length, q.stiffness_length, p.inv_ref_length) &&
+        alike(p.inv_ref_length, q.inv_ref_length, p.inv_ref_length) && slot.alpha == bond_alpha(k, slot.offset) &&
+        (!mixed || same_step(k, slot));
+  };
+  // Point k against `table`: 0 if a shared offset's constants differ; 1 if all of k's offsets are
+  // in the table already (most points: the table stays); 2 if `merged` holds the grown table.
   auto merge_point = [&](int k) {
-    merged.clear();
     size_t a = 0;
-    for (int e = later_first[k]; e < later_first[k + 1]; e++) {
+    int e = later_first[k];
+    for (; e < later_first[k + 1]; e++) {
+      const int offset = later[e].first;
+      while (a < table.size() && table[a].offset < offset) a++;
+      if (a == table.size() || table[a].offset != offset) break;
+      if (!same_constants(k, table[a], bond_list[later[e].second])) return 0;
+      a++;
+    }
+    if (e == later_first[k + 1]) return 1;
+    merged.clear();
+    a = 0;
+    for (e = later_first[k]; e < later_first[k + 1]; e++) {
       const auto &[offset, b] = later[e];
       while (a < table.size() && table[a].offset < offset) merged.push_back(table[a++]);
       const ListedBond &q = bond_list[b];
       if (a < table.size() && table[a].offset == offset) {
-        const ListedBond &p = *table[a].bond;
-        if (p.crit_stretch != q.crit_stretch || !alike(p.stiffness_length, q.stiffness_length, p.inv_ref_length) ||
-            !alike(p.inv_ref_length, q.inv_ref_length, p.inv_ref_length) || table[a].alpha != bond_alpha(k, offset) ||
-            (mixed && !same_step(k, table[a])))
-          return false;
+        if (!same_constants(k, table[a], q)) return 0;
         merged.push_back(table[a++]);
       } else {
         merged.push_back({offset, &q, bond_alpha(k, offset), k});
       }
     }
     while (a < table.size()) merged.push_back(table[a++]);
-    return true;
+    return 2;
   };
   std::vector<char> in_row(bond_list.size(), 0);
   row_of_point.assign(nlocal, -1);
   long row_bond_count = 0;
   for (int k = 0; k < nlocal;) {
     table.clear();
-    merge_point(k);
-    table.swap(merged);
+    if (merge_point(k) == 2) table.swap(merged);
     int length = 1;
     long filled = later_first[k + 1] - later_first[k];
     while (k + length < nlocal) {
       const int c = k + length;
-      if (!merge_point(c)) break;
-      const long slots = static_cast<long>(length + 1) * static_cast<long>(merged.size());
+      const int merge = merge_point(c);
+      if (merge == 0) break;
+      const std::vector<Slot> &next = merge == 2 ? merged : table;
+      const long slots = static_cast<long>(length + 1) * static_cast<long>(next.size());
       const long now_filled = filled + later_first[c + 1] - later_first[c];
       // Every slot's partner index must be a local point (holes read its coordinates).
-      if (merged.empty() || c + merged.back().offset >= nlocal ||
+      if (next.empty() || c + next.back().offset >= nlocal ||
           static_cast<double>(slots - now_filled) > max_holes * static_cast<double>(slots))
         break;
-      table.swap(merged);
+      if (merge == 2) table.swap(merged);
       filled = now_filled;
       length++;
     }
