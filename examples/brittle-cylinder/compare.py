@@ -172,6 +172,12 @@ def sections_over_time(run, p, png, panels=6, angle_deg=0.0):
             along = co * x[slab, 0] + si * x[slab, 1]
             sc = ax.scatter(along * 1e3, x[slab, 2] * 1e3, c=dmg[slab], s=2.5, cmap="turbo", vmin=0, vmax=1, lw=0)
             ax.set_aspect("equal")
+            if not slab.any():
+                # A run with -var dmin writes damaged points only: none yet. Show the empty section.
+                ax.set_xlim(-0.5e3 * p["diam"], 0.5e3 * p["diam"])
+                ax.set_ylim(0.0, 1e3 * p["thick"])
+                ax.text(0.5, 0.5, "no damaged point in this section", transform=ax.transAxes, ha="center",
+                        va="center", fontsize=8)
             ax.set_title(f"({letter}) t = {g.attrs['time'] * 1e6:.1f} us", fontsize=9)
             ax.tick_params(labelsize=7)
         for ax in list(axes.flat)[len(pick):]:
