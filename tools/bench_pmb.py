@@ -53,6 +53,8 @@ def main():
     ap.add_argument("--ranks", default="1,2")
     ap.add_argument("--repeat", type=int, default=1, help="runs of each configuration, interleaved; the best is shown")
     args = ap.parse_args()
+    if args.repeat < 1:
+        ap.error("--repeat must be at least 1")
     # The stock deck's bond count (|xi| <= delta, as pdem/pmb with partial_volume no) is taken from ours.
     configs = [
         ("peri/pmb (stock)", "in.stock_peri_cylinder", [], None),
@@ -66,7 +68,7 @@ def main():
     ]
     spread = args.repeat > 1
     print(f"{'ranks':>5} {'style':<28} {'s/step':>9} {'pair s/step':>11} {'bond upd/s':>11} "
-          f"{'B/bond':>7} {'stock/ours':>10}" + (f" {'runs s/step (min-max)':>22}" if spread else ""))
+          f"{'B/bond':>7} {'stock/ours':>10}" + ("  runs s/step (min-max)" if spread else ""))
     for ranks in [int(r) for r in args.ranks.split(",")]:
         runs = {name: [] for name, *_ in configs}
         for _ in range(args.repeat):
@@ -83,7 +85,7 @@ def main():
             bpb = f"{r['bytes_per_bond']:.1f}" if r["bytes_per_bond"] else "-"
             ratio = stock["step_s"] / r["step_s"]
             times = [x["step_s"] for x in runs[name]]
-            extra_col = f" {min(times):10.4f}-{max(times):.4f}" if spread else ""
+            extra_col = f"  {min(times):.4f}-{max(times):.4f}" if spread else ""
             print(f"{ranks:>5} {name:<28} {r['step_s']:9.4f} {r['pair_s']:11.4f} {rate:11.3e} {bpb:>7} {ratio:10.1f}"
                   + extra_col)
     print("bond upd/s counts each bond once per step (a bond has two ends); timings are wall clock on this machine.")

@@ -624,9 +624,9 @@ void PairPMB::compile_rows()
   // different positions, by some eps |x| (a block moved 1 m by displace_atoms: 7e-12 of its 1.7 mm
   // bonds, ~50 eps |x| / xi): bonds alike to 256 eps |x| / xi, or to 1e-12, are the same bond (a
   // row takes its first point's; the list's own stretches carry that rounding too).
-  double coord_scale = 0.0;
-  for (int d = 0; d < 3; d++)
-    coord_scale = std::max({coord_scale, std::fabs(domain->boxlo[d]), std::fabs(domain->boxhi[d])});
+  double coord_scale = 0.0;    // the largest coordinate of this rank's points (not the box's: grains may widen it)
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) coord_scale = std::max(coord_scale, std::fabs(atom->x[i][d]));
   auto alike = [coord_scale](double u, double v, double inv_length) {
     if (u == v) return true;
     const double rounding = 256.0 * std::numeric_limits<double>::epsilon() * coord_scale * inv_length;
@@ -828,29 +828,38 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
 
 // Mixed precision keeps ~7 digits of each displacement (pd/pmb_rows.h): the stretch error is
 // about 1.2e-7 |u| / |xi| (both ends rounded), so a body that moved far as a whole would lose its
-// stretches. At each re-neighbouring the common shift moves to this rank's mean displacement, in
-// steps of 1/64 horizon (a run continued from a restart file then finds the shift of the straight
-// run, unless the mean crossed a step in between; a body at rest keeps the shift 0). Points
+// stretches. At each re-neighbouring the common shift moves to the mean displacement of this
+// rank's row points with intact bonds, in steps of 1/64 horizon (a body at rest keeps the shift 0;
+// LAMMPS re-neighbours on the steps that write restart files, so a run continued from one starts
+// from the straight run's shift, on the same ranks). Points
 // with intact bonds that stay far from it (bodies that moved apart, or one that turned) make the
 // error exceed 1% of the smallest critical stretch: a warning, once per run. Collective.
 void PairPMB::recentre_rows()
 {
   double far = 0.0, xi_min = HUGE_VAL, s0_min = HUGE_VAL;
-  const int n = static_cast<int>(row_point.size());
-  if (rows_active && n > 0) {
+  if (rows_active) {
     const double *x = atom->x[0];
+    // The points of rows that keep intact bonds: not DEM grains, points outside rows or fragments
+    // (a target at rest keeps c = 0 while grains fly past it on the same rank).
+    auto bonded = [this](int i) { return bonds->broken_volume[i] < (1.0 - 1e-9) * bonds->family_volume[i]; };
+    auto displacement = [&](int k, int d) {
+      return x[3 * row_point[k] + d] - row_anchor[3 * static_cast<size_t>(k) + d];
+    };
     double mean[3] = {0.0, 0.0, 0.0};
-    for (int k = 0; k < n; k++)
-      for (int d = 0; d < 3; d++) mean[d] += x[3 * row_point[k] + d] - row_anchor[3 * static_cast<size_t>(k) + d];
-    const double step = horizon / 64.0;
-    for (int d = 0; d < 3; d++) row_shift[d] = step * std::round(mean[d] / n / step);
+    long counted = 0;
     for (const Row &row : row_bonds.rows)
-      for (int k = row.start; k < row.start + row.length; k++) {
-        const int i = row_point[k];
-        if (bonds->broken_volume[i] >= (1.0 - 1e-9) * bonds->family_volume[i]) continue;    // no intact bond
-        for (int d = 0; d < 3; d++)
-          far = std::max(far, std::fabs(x[3 * i + d] - row_anchor[3 * static_cast<size_t>(k) + d] - row_shift[d]));
-      }
+      for (int k = row.start; k < row.start + row.length; k++)
+        if (bonded(row_point[k])) {
+          counted++;
+          for (int d = 0; d < 3; d++) mean[d] += displacement(k, d);
+        }
+    const double step = horizon / 64.0;
+    if (counted > 0)
+      for (int d = 0; d < 3; d++) row_shift[d] = step * std::round(mean[d] / static_cast<double>(counted) / step);
+    for (const Row &row : row_bonds.rows)
+      for (int k = row.start; k < row.start + row.length; k++)
+        if (bonded(row_point[k]))
+          for (int d = 0; d < 3; d++) far = std::max(far, std::fabs(displacement(k, d) - row_shift[d]));
     for (const RowOffset &o : row_bonds.offsets)
       xi_min = std::min(xi_min, 1.0 / o.inv_ref_length), s0_min = std::min(s0_min, o.crit_stretch);
   }
@@ -1277,8 +1286,8 @@ void PairPMB::compute(int eflag, int vflag)
   if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
   else if (neighbor->ago == 0) rest_copies_stale = true;    // ghost partners re-resolved in the list
   if (list_may_change) {
-    if (mixed_precision) recentre_rows();
     resolve_missing_partners();
+    if (mixed_precision) recentre_rows();    // after: points that lost their last partners count as broken
     bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
   }
 

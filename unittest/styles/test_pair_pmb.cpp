@@ -672,11 +672,14 @@ TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
         lmp, scene, fmt::format("compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1] c_rows[2]\n"
                                 "log {}\nrun 300\nlog none", log));
     pe = lmp.thermo("pe");
+    std::printf("moved %s, %s: %g bonds in rows\n", group.c_str(), precision.c_str(),
+                lmp.global_compute("rows", precision == "mixed" ? 1 : 0));
     // Rows form 1 m from the origin too (reference lengths alike to the coordinates' rounding):
-    // on 1 rank most of the block's 82,841 bonds (fewer for two bodies); on 2 ranks the rows where
-    // the ranks meet have holes, and on the rank whose rows start there too few bonds (under half)
-    // form rows in this 17-plane block to keep them: 20,248 bonds in rows (45,846 unmoved, where
-    // the split falls one plane over). Without the tolerance no bond was in a row.
+    // on 1 rank most of the block's 82,841 bonds (measured: 73,703 moved, 60,427 for the two
+    // bodies); on 2 ranks the rows where the ranks meet have holes, and on the rank whose rows
+    // start there too few bonds (under half) form rows in this 17-plane block to keep them: 20,248
+    // bonds in rows (45,846 unmoved, where the split falls one plane over; 37,665 for the two
+    // bodies). Without the tolerance no bond was in a row.
     int np = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &np);
     EXPECT_GT(lmp.global_compute("rows", precision == "mixed" ? 1 : 0), np == 1 ? 60000.0 : 15000.0)
