@@ -831,9 +831,9 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
 // stretches. At each re-neighbouring the common shift moves to the mean displacement of this
 // rank's row points with intact bonds, in steps of 1/64 horizon (a body at rest keeps the shift 0;
 // LAMMPS re-neighbours on the steps that write restart files, so a run continued from one starts
-// from the straight run's shift, on the same ranks). Points
-// with intact bonds that stay far from it (bodies that moved apart, or one that turned) make the
-// error exceed 1% of the smallest critical stretch: a warning, once per run. Collective.
+// from the straight run's shift, on the same ranks). Points with intact bonds that stay far from
+// it (bodies that moved apart, or one that turned) make the error exceed 1% of the smallest
+// critical stretch: a warning, once per run. Collective.
 void PairPMB::recentre_rows()
 {
   double far = 0.0, xi_min = HUGE_VAL, s0_min = HUGE_VAL;

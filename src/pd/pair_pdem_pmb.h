@@ -135,8 +135,9 @@ class PairPMB : public LAMMPS_NS::Pair {
   // and the single-precision displacements, forces and raises of a step.
   std::vector<double> row_anchor;    // 3 per point, interleaved
   std::vector<float> row_coords_mixed, row_forces_mixed;
-  // Subtracted from every displacement, u = x - anchor - row_shift: this rank's mean displacement
-  // in steps of 1/64 horizon, so that a body that moved far as a whole keeps its digits.
+  // Subtracted from every displacement, u = x - anchor - row_shift: the mean displacement of this
+  // rank's row points with intact bonds, in steps of 1/64 horizon (recentre_rows()), so that a
+  // body that moved far as a whole keeps its digits.
   double row_shift[3] = {0.0, 0.0, 0.0};
   bool warned_far_from_shift = false;    // once per run
   void recentre_rows();
