@@ -841,7 +841,7 @@ void PairPMB::recentre_rows()
     const double *x = atom->x[0];
     // The points of rows that keep intact bonds: not DEM grains, points outside rows or fragments
     // (a target at rest keeps c = 0 while grains fly past it on the same rank).
-    auto bonded = [this](int i) { return bonds->broken_volume[i] < (1.0 - 1e-9) * bonds->family_volume[i]; };
+    auto bonded = [this](int i) { return bonds->damage(i) < 1.0 - 1e-9; };    // row points all had bonds
     auto displacement = [&](int k, int d) {
       return x[3 * row_point[k] + d] - row_anchor[3 * static_cast<size_t>(k) + d];
     };
