@@ -39,10 +39,19 @@ add_library(pdem_laws INTERFACE)
 target_include_directories(pdem_laws INTERFACE "${PROJECT_SOURCE_DIR}/src")
 target_link_libraries(pdem_laws INTERFACE Eigen3::Eigen)
 
+# The lattice-row bond loop: no LAMMPS either, so the law tests run it too. It vectorises only
+# without errno from sqrt and without trapping comparisons (neither is used: PD forces never test
+# errno or FP exceptions). Its AVX2 and AVX-512 copies contract to FMA: row bonds are evaluated
+# once for both ends (see pmb_rows.cpp).
+add_library(pdem_rows OBJECT ${PROJECT_SOURCE_DIR}/src/pd/pmb_rows.cpp)
+target_include_directories(pdem_rows PUBLIC "${PROJECT_SOURCE_DIR}/src")
+set_target_properties(pdem_rows PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(pdem_rows PRIVATE -Wall -Wextra -Wno-unused-parameter
+  -fno-math-errno -fno-trapping-math -fopenmp-simd -ffp-contract=fast)
+
 set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/pmb_rows.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_damage_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_fields_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_fragments.cpp
@@ -55,7 +64,8 @@ set(PDEM_STYLE_SOURCES
 
 # pdem_add_plugin(<target> <output name> <host version number to record>)
 function(pdem_add_plugin target output host_num_version)
-  add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/plugin/pdem_plugin.cpp ${PDEM_STYLE_SOURCES})
+  add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/plugin/pdem_plugin.cpp ${PDEM_STYLE_SOURCES}
+    $<TARGET_OBJECTS:pdem_rows>)
   target_link_libraries(${target} PRIVATE pdem_host pdem_laws "${PDEM_HDF5_LIBRARY}")
   target_include_directories(${target} PRIVATE "${PDEM_HDF5_INCLUDE_DIR}")
   target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/src")
@@ -65,11 +75,6 @@ function(pdem_add_plugin target output host_num_version)
     PDEM_HOST_VERSION_STRING="${LAMMPS_VERSION_STRING}")
   # No FMA contraction: pair forces rely on mirrored evaluations being bitwise opposite.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
-  # The lattice-row bond loop vectorises only without errno from sqrt and without trapping
-  # comparisons (neither is used: PD forces never test errno or FP exceptions). Its AVX2 copy
-  # contracts to FMA: row bonds are evaluated once for both ends (see pmb_rows.cpp).
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/pd/pmb_rows.cpp TARGET_DIRECTORY ${target} PROPERTIES
-    COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd;-ffp-contract=fast")
   # No link against liblammps: its symbols resolve when LAMMPS dlopens the plugin.
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME "${output}" SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -5,7 +5,8 @@ The scene is tools/bench/in.stock_peri_cylinder (59,073 points, dx = 0.5 mm, hor
 and its pdem/pmb twin tools/bench/in.pdem_pmb_cylinder, with the same material (alpha 0.25
 included). Prints per-step time, bond updates per second, memory per bond and the ratio
 stock/ours, for 1 and 2 MPI ranks: ours as the stock material, without alpha, with the portable
-row loop (PDEM_ROWS_PORTABLE=1, no AVX2/FMA copy), with partial volumes, and with the row bonds in
+row loop (PDEM_ROWS_ISA=portable), with the AVX2 row loop on a CPU with AVX-512
+(PDEM_ROWS_ISA=avx2), with partial volumes, and with the row bonds in
 single precision (precision mixed, with and without alpha). Not part of the tests.
 
 --repeat N runs every configuration N times, round by round (stock, ours, ... then again), and
@@ -60,7 +61,8 @@ def main():
         ("peri/pmb (stock)", "in.stock_peri_cylinder", [], None),
         ("pdem/pmb (stock material)", "in.pdem_pmb_cylinder", ["-var", "pv", "no"], None),
         ("pdem/pmb alpha 0", "in.pdem_pmb_cylinder", ["-var", "pv", "no", "-var", "alpha", "0"], None),
-        ("pdem/pmb portable loop", "in.pdem_pmb_cylinder", ["-var", "pv", "no"], {"PDEM_ROWS_PORTABLE": "1"}),
+        ("pdem/pmb portable loop", "in.pdem_pmb_cylinder", ["-var", "pv", "no"], {"PDEM_ROWS_ISA": "portable"}),
+        ("pdem/pmb AVX2 loop", "in.pdem_pmb_cylinder", ["-var", "pv", "no"], {"PDEM_ROWS_ISA": "avx2"}),
         ("pdem/pmb partial_volume yes", "in.pdem_pmb_cylinder", ["-var", "pv", "yes"], None),
         ("pdem/pmb precision mixed", "in.pdem_pmb_cylinder", ["-var", "pv", "no", "-var", "precision", "mixed"], None),
         ("pdem/pmb mixed, alpha 0", "in.pdem_pmb_cylinder",

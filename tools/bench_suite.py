@@ -153,8 +153,9 @@ def bond_loop_floor():
                     lines.append(f"| {name} | {m.group(1).strip()}{m.group(3)} | {m.group(2)} |")
     return header + ".\n\n" + "\n".join(lines) + (
         "\n\nThe plugin's general list loop is built portably (the SSE2 rows); its lattice-row loop has "
-        "a portable copy and an AVX2+FMA copy that it picks at run time on CPUs that have both (the "
-        "`-mavx2 -mfma` rows kernel; `PDEM_ROWS_PORTABLE=1` keeps the portable one). Removing sqrt and "
+        "a portable copy, an AVX2+FMA copy and an AVX-512 copy, of which it picks the best the CPU has "
+        "at run time (the `-mavx2 -mfma` rows kernel is the AVX2 one; `PDEM_ROWS_ISA=portable` keeps "
+        "the portable one). Removing sqrt and "
         "division from the list loop, or "
         "its scatter to f_j, saves a part; laying partners out along lattice rows lets the compiler "
         "vectorise, and the arithmetic alone, on data in L1, is the floor of the floating-point units. "

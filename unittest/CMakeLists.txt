@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 # Pure-law tests link nothing of LAMMPS.
 file(GLOB PDEM_LAW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laws/test_*.cpp)
 if(PDEM_LAW_TESTS)
-  add_executable(test_laws ${PDEM_LAW_TESTS})
+  add_executable(test_laws ${PDEM_LAW_TESTS} $<TARGET_OBJECTS:pdem_rows>)
   target_link_libraries(test_laws PRIVATE pdem_laws GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_laws DISCOVERY_MODE PRE_TEST)
 endif()

@@ -734,13 +734,13 @@ void PairPMB::compile_rows()
             row_bonds.offsets.back().ref[d] =
                 static_cast<float>(anchor_step(slot.first_point, slot.first_point + slot.offset, d));
       }
-      row_bonds.intact.resize(row_bonds.intact.size() + static_cast<size_t>(row.noffsets) * length, 0.0);
+      row_bonds.intact.resize(row_bonds.intact.size() + static_cast<size_t>(row.noffsets) * length, 0);
       for (int t = 0; t < length; t++) {
         row_of_point[k + t] = static_cast<int>(row_bonds.rows.size());
         int q = 0;
         for (int e = later_first[k + t]; e < later_first[k + t + 1]; e++) {
           while (table[q].offset < later[e].first) q++;
-          row_bonds.intact[row.first_bond + static_cast<long>(q) * length + t] = 1.0;
+          row_bonds.intact[row.first_bond + static_cast<long>(q) * length + t] = 1;
           in_row[later[e].second] = 1;
         }
       }
@@ -753,7 +753,6 @@ void PairPMB::compile_rows()
   // lattice order) the list alone is faster than rows plus a list reached through an index.
   if (2 * row_bond_count < local_bonds) return no_rows();
   row_bonds.nbonds = row_bond_count;
-  if (mixed) row_bonds.use_mixed_flags();
   rows_active = true;
   rest_first.assign(nlocal + 1, 0);
   rest_bonds.clear();
@@ -793,8 +792,8 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
   const int n = static_cast<int>(row_point.size());
   const double *x = atom->x[0];
   double *f = atom->f[0];
-  coords.resize((row_bonds.any_alpha ? 5 : 3) * static_cast<size_t>(n));
-  forces.assign(3 * static_cast<size_t>(n), Real(0));
+  coords.resize((row_bonds.any_alpha ? 5 : 3) * static_cast<size_t>(n) + row_padding);
+  forces.assign(3 * static_cast<size_t>(n) + row_padding, Real(0));
   Real *X = coords.data(), *Y = X + n, *Z = Y + n;
   Real *FX = forces.data(), *FY = FX + n, *FZ = FY + n;
   for (int k = 0; k < n; k++) {
@@ -1457,7 +1456,6 @@ double PairPMB::bond_list_bytes() const
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
       bytes(ghost_listed) + bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
-      bytes(row_bonds.intact_mixed) +
       bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
       bytes(rest_copies) +
       bytes(row_coords) + bytes(row_forces) + bytes(row_anchor) + bytes(row_coords_mixed) +

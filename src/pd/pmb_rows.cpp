@@ -3,36 +3,49 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <type_traits>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define PDEM_ROWS_X86 1
+#include <immintrin.h>
+// GCC 12's AVX-512 intrinsics start some vectors as self-initialised "undefined" values and warn
+// about them where they are inlined.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
 
 namespace PDEM {
 
 namespace {
 
-// One offset of one row: point t of the row and its partner t + offset. The forces on the row's
-// own points go to separate accumulators (a, and ra for alpha's raise) so that the partner updates
-// of small offsets do not alias them; the pointers are restrict parameters so that the compiler
-// vectorises without run-time overlap checks. Returns sum 1/2 k s^2 (0 without WITH_ENERGY: most
-// steps need no energy, and its tally is 5% of the loop); `lost` counts bonds that break now.
-// The loop stores each bond's intact flag back: the break decision is made once, here, and the
-// caller breaks exactly the bonds whose flag went to 0 (a recomputation could round differently).
-// Always inlined into the entry points below, which compile it for different instruction sets.
-#define PDEM_SWEEP_ARGS_OF(R)                                                                                 \
-  int n, const RowOffset &o, const R *__restrict xi, const R *__restrict yi, const R *__restrict zi,          \
-      const R *__restrict xj, const R *__restrict yj, const R *__restrict zj, R *__restrict intact,          \
-      R *__restrict ax, R *__restrict ay, R *__restrict az, R *__restrict fxj, R *__restrict fyj,            \
-      R *__restrict fzj, const R *__restrict raise_i, const R *__restrict raise_j, R *__restrict ra,         \
-      R *__restrict raise_next_j, double &lost_out
-#define PDEM_SWEEP_ARGS PDEM_SWEEP_ARGS_OF(double)
-// Mixed precision (pmb_rows.h): Real = float and xi..zj hold displacements u, not positions.
-#define PDEM_SWEEP_ARGS_MIXED PDEM_SWEEP_ARGS_OF(float)
+using OverLimit = std::vector<std::pair<int, int>>;
+template <class Real> using PointsOf = std::conditional_t<std::is_same_v<Real, float>, RowPointsMixed, RowPoints>;
+
+// One offset of one row, n <= chunk bonds: point t of the row and its partner t + offset. The
+// forces on the row's own points go to separate accumulators (a, and ra for alpha's raise) so
+// that the partner updates of small offsets do not alias them; the pointers are restrict so that
+// the compiler vectorises without run-time overlap checks. Returns sum 1/2 k s^2 (0 without
+// WITH_ENERGY: most steps need no energy, and its tally is 5% of the loop); `lost` counts bonds
+// that break now. The flags come as Real, 0 or 1, from a buffer in L1 (compilers vectorise a
+// byte-to-double conversion inside this loop badly), and are written back with the break
+// decisions: the caller breaks exactly the bonds whose flag went to 0 (a recomputation could
+// round differently). Always inlined into the entry points below, which compile it for different
+// instruction sets.
 template <class Real, bool WITH_ENERGY, bool ALPHA>
-[[gnu::always_inline]] inline double sweep_offset(PDEM_SWEEP_ARGS_OF(Real))
+[[gnu::always_inline]] inline double sweep_offset(int n, const RowOffset &o, const Real *__restrict xi,
+                                                  const Real *__restrict yi, const Real *__restrict zi,
+                                                  const Real *__restrict xj, const Real *__restrict yj,
+                                                  const Real *__restrict zj, Real *__restrict intact,
+                                                  Real *__restrict ax, Real *__restrict ay, Real *__restrict az,
+                                                  Real *__restrict fxj, Real *__restrict fyj, Real *__restrict fzj,
+                                                  const Real *__restrict raise_i, const Real *__restrict raise_j,
+                                                  Real *__restrict ra, Real *__restrict raise_next_j, Real &lost_out)
 {
   constexpr bool MIXED = std::is_same_v<Real, float>;
-  // Mixed: the reference bond of the row and |xi| of that single-precision vector itself, so that
-  // the stretch is exactly 0 at eta = 0.
+  // Mixed (pmb_rows.h): xi..zj hold displacements u, not positions; the reference bond of the row
+  // and |xi| of that single-precision vector itself, so that the stretch is exactly 0 at eta = 0.
   const Real ex = o.ref[0], ey = o.ref[1], ez = o.ref[2];
   const Real len = std::sqrt(ex * ex + ey * ey + ez * ez);
   const Real inv = MIXED ? Real(1) / len : static_cast<Real>(o.inv_ref_length);
@@ -83,139 +96,311 @@ template <class Real, bool WITH_ENERGY, bool ALPHA>
   lost_out += lost;
   return 0.5 * o.stiffness_length * static_cast<double>(sum_s2);
 }
-#define PDEM_SWEEP_PASS \
-  n, o, xi, yi, zi, xj, yj, zj, intact, ax, ay, az, fxj, fyj, fzj, raise_i, raise_j, ra, raise_next_j, lost_out
 
-// The portable build (SSE2 on x86-64).
-template <bool WITH_ENERGY, bool ALPHA>
-double sweep_portable(PDEM_SWEEP_ARGS)
+// The accumulators of a row's own points (ax, ay, az, and ra for alpha) start at 0 (-inf) and are
+// added to the points' arrays after the row's last offset.
+template <class Real>
+[[gnu::always_inline]] inline void start_row(int n, Real *own, bool alpha)
 {
-  return sweep_offset<double, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
+  std::fill(own, own + 3 * n, Real(0));
+  if (alpha) std::fill(own + 3 * n, own + 4 * n, -std::numeric_limits<Real>::infinity());
 }
-template <bool WITH_ENERGY, bool ALPHA>
-double sweep_portable_mixed(PDEM_SWEEP_ARGS_MIXED)
+template <class Real>
+[[gnu::always_inline]] inline void finish_row(int n, int i0, const Real *own, const PointsOf<Real> &p, bool alpha)
 {
-  return sweep_offset<float, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
-}
-
-using Sweep = double (*)(PDEM_SWEEP_ARGS);
-using SweepMixed = double (*)(PDEM_SWEEP_ARGS_MIXED);
-
-#if defined(__GNUC__) && defined(__x86_64__)
-// The same loop for CPUs with AVX2 and FMA, chosen at run time. FMA is what pays: on the
-// development machine (AMD Zen 1) the row loop of tools/bench/bond_loop_floor.cpp takes 7.0 ns
-// per bond in SSE2, 5.6 with AVX2 alone and 4.2 with AVX2 + FMA. This file is built with
-// -ffp-contract=fast: each bond's force is used once, with opposite signs at its two ends, so the
-// contracted arithmetic keeps momentum to round-off (bonds evaluated from both sides, to ghosts,
-// stay in the general list, which is built without contraction).
-template <bool WITH_ENERGY, bool ALPHA>
-__attribute__((target("avx2,fma"))) double sweep_avx2_fma(PDEM_SWEEP_ARGS)
-{
-  return sweep_offset<double, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
-}
-template <bool WITH_ENERGY, bool ALPHA>
-__attribute__((target("avx2,fma"))) double sweep_avx2_fma_mixed(PDEM_SWEEP_ARGS_MIXED)
-{
-  return sweep_offset<float, WITH_ENERGY, ALPHA>(PDEM_SWEEP_PASS);
+  for (int t = 0; t < n; t++) {
+    p.fx[i0 + t] += own[t];
+    p.fy[i0 + t] += own[n + t];
+    p.fz[i0 + t] += own[2 * n + t];
+  }
+  if (alpha)
+    for (int t = 0; t < n; t++) p.raise_next[i0 + t] = std::max(p.raise_next[i0 + t], own[3 * n + t]);
 }
 
-bool use_avx2_fma()
+// One row, offset by offset, 64 bonds at a time, for the portable and AVX2 builds.
+template <class Real, bool WITH_ENERGY, bool ALPHA>
+[[gnu::always_inline]] inline double sweep_row(const RowBonds &bonds, int r, const PointsOf<Real> &p,
+                                               std::uint8_t *flags, Real *own, OverLimit &over_limit)
 {
-  // PDEM_ROWS_PORTABLE=1 keeps the portable loop (same-machine A/B timing, bitwise comparisons).
-  static const bool yes = [] {
-    __builtin_cpu_init();    // in case this runs before libgcc's own initialiser
-    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && !std::getenv("PDEM_ROWS_PORTABLE");
-  }();
-  return yes;
-}
-#else
-bool use_avx2_fma() { return false; }
-#endif
-
-// One of the four (energy, alpha) instances of a sweep template, for this CPU.
-#if defined(__GNUC__) && defined(__x86_64__)
-#define PDEM_PICK(fast, portable)                                                                   \
-  if (use_avx2_fma()) {                                                                             \
-    if (alpha) return with_energy ? &fast<true, true> : &fast<false, true>;                         \
-    return with_energy ? &fast<true, false> : &fast<false, false>;                                  \
-  }                                                                                                 \
-  if (alpha) return with_energy ? &portable<true, true> : &portable<false, true>;                   \
-  return with_energy ? &portable<true, false> : &portable<false, false>
-#else
-#define PDEM_PICK(fast, portable)                                                                   \
-  if (alpha) return with_energy ? &portable<true, true> : &portable<false, true>;                   \
-  return with_energy ? &portable<true, false> : &portable<false, false>
-#endif
-Sweep pick_sweep(const RowPoints &, bool with_energy, bool alpha) { PDEM_PICK(sweep_avx2_fma, sweep_portable); }
-SweepMixed pick_sweep(const RowPointsMixed &, bool with_energy, bool alpha)
-{
-  PDEM_PICK(sweep_avx2_fma_mixed, sweep_portable_mixed);
-}
-#undef PDEM_PICK
-#undef PDEM_SWEEP_ARGS
-#undef PDEM_SWEEP_ARGS_MIXED
-#undef PDEM_SWEEP_ARGS_OF
-#undef PDEM_SWEEP_PASS
-
-double *flags_of(RowBonds &bonds, const RowPoints &) { return bonds.intact.data(); }
-float *flags_of(RowBonds &bonds, const RowPointsMixed &) { return bonds.intact_mixed.data(); }
-
-// The rows, one offset at a time, for either precision (Real: the points' arrays).
-template <class Real, class Points>
-double sweep_rows(RowBonds &bonds, const Points &p, std::vector<std::pair<int, int>> &over_limit, bool with_energy)
-{
-  const bool alpha = bonds.any_alpha;
-  const auto sweep = pick_sweep(p, with_energy, alpha);
-  Real *const flags = flags_of(bonds, p);
+  constexpr int chunk = 64;
+  const Row &row = bonds.rows[r];
+  const int n = row.length, i0 = row.start;
+  Real *ax = own, *ay = ax + n, *az = ay + n, *ra = az + n;
+  start_row(n, own, ALPHA);
+  Real was[chunk];
   double energy = 0.0;
-  std::vector<Real> own(4 * 64);
+  for (int q = 0; q < row.noffsets; q++) {
+    const RowOffset &o = bonds.offsets[row.first_offset + q];
+    const int j0 = i0 + o.offset;
+    std::uint8_t *const segment = flags + row.first_bond + static_cast<long>(q) * n;
+    Real lost = 0;
+    for (int c = 0; c < n; c += chunk) {
+      const int m = std::min(chunk, n - c);
+      for (int t = 0; t < m; t++) was[t] = segment[c + t];
+      Real lost_here = 0;
+      const int a = i0 + c, b = j0 + c;
+      energy += sweep_offset<Real, WITH_ENERGY, ALPHA>(
+          m, o, p.x + a, p.y + a, p.z + a, p.x + b, p.y + b, p.z + b, was, ax + c, ay + c, az + c, p.fx + b,
+          p.fy + b, p.fz + b, ALPHA ? p.raise + a : nullptr, ALPHA ? p.raise + b : nullptr, ALPHA ? ra + c : nullptr,
+          ALPHA ? p.raise_next + b : nullptr, lost_here);
+      if (lost_here > 0)
+        for (int t = 0; t < m; t++) segment[c + t] = was[t] != 0;
+      lost += lost_here;
+    }
+    if (lost > 0) over_limit.emplace_back(r, q);
+  }
+  finish_row(n, i0, own, p, ALPHA);
+  return energy;
+}
+
+template <class Real>
+using RowSweep = double (*)(const RowBonds &, int, const PointsOf<Real> &, std::uint8_t *, Real *, OverLimit &);
+
+#define PDEM_ROW_ARGS(Real) \
+  const RowBonds &bonds, int r, const PointsOf<Real> &p, std::uint8_t *flags, Real *own, OverLimit &over_limit
+template <class Real, bool WITH_ENERGY, bool ALPHA> double sweep_row_portable(PDEM_ROW_ARGS(Real))
+{
+  return sweep_row<Real, WITH_ENERGY, ALPHA>(bonds, r, p, flags, own, over_limit);
+}
+
+#ifdef PDEM_ROWS_X86
+// The same loop for CPUs with AVX2 and FMA. FMA is what pays: on the development machine (AMD
+// Zen 1) the row loop of tools/bench/bond_loop_floor.cpp takes 7.0 ns per bond in SSE2, 5.6 with
+// AVX2 alone and 4.2 with AVX2 + FMA. This file is built with -ffp-contract=fast: each bond's
+// force is used once, with opposite signs at its two ends, so the contracted arithmetic keeps
+// momentum to round-off (bonds evaluated from both sides, to ghosts, stay in the general list,
+// which is built without contraction).
+template <class Real, bool WITH_ENERGY, bool ALPHA>
+__attribute__((target("avx2,fma"))) double sweep_row_avx2(PDEM_ROW_ARGS(Real))
+{
+  return sweep_row<Real, WITH_ENERGY, ALPHA>(bonds, r, p, flags, own, over_limit);
+}
+
+// AVX-512: the same bond law on whole vectors, the flags as bit masks (8 doubles or 16 floats
+// per instruction). 1/r comes from the 14-bit reciprocal-square-root estimate refined by Newton
+// steps (two in double, one in float), 1/(r + |xi|) of the mixed stretch likewise from the
+// reciprocal estimate: the square root and the divisions share one divider unit, which bounded
+// this loop (on a Sapphire Rapids core, 8.0 ms of the benchmark's 10.7 ms step, against 6.0 ms so).
+// Whole vectors also past a row's end (row_padding): their flags are read as 0, so their forces
+// are 0 and their raises -inf, and the arrays there are written back unchanged; masked stores
+// would have kept the next offset's loads of the same accumulators from forwarding.
+#define PDEM_AVX512 "avx512f,avx512dq,avx512bw,avx512vl,avx2,fma"
+template <bool WITH_ENERGY, bool ALPHA>
+[[gnu::always_inline]] inline __attribute__((target(PDEM_AVX512))) double
+sweep_offset_avx512(int n, const RowOffset &o, const RowPoints &p, int a, int b, std::uint8_t *flags, double *own,
+                    int row_length, int &lost_out)
+{
+  const __m512d inv = _mm512_set1_pd(o.inv_ref_length);
+  const __m512d k_over_xi = _mm512_set1_pd(o.stiffness_length * o.inv_ref_length);
+  const __m512d s0 = _mm512_set1_pd(o.crit_stretch), minus_alpha = _mm512_set1_pd(-o.alpha);
+  const __m512d one = _mm512_set1_pd(1.0), three_halves = _mm512_set1_pd(1.5), half = _mm512_set1_pd(0.5);
+  const __m512d r2_floor = _mm512_set1_pd(1e-200), no_raise = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  double *ax = own, *ay = ax + row_length, *az = ay + row_length, *ra = az + row_length;
+  __m512d sum_s2 = _mm512_setzero_pd();
+  int lost = 0;
+  for (int t = 0; t < n; t += 8) {
+    const __mmask8 in_row = n - t >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - t)) - 1);
+    const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(p.x + b + t), _mm512_loadu_pd(p.x + a + t));
+    const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(p.y + b + t), _mm512_loadu_pd(p.y + a + t));
+    const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(p.z + b + t), _mm512_loadu_pd(p.z + a + t));
+    const __m512d r2 = _mm512_max_pd(_mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz))), r2_floor);
+    const __m512d h = _mm512_mul_pd(half, r2);
+    __m512d y = _mm512_rsqrt14_pd(r2);
+    y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
+    y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
+    const __m512d s = _mm512_fmsub_pd(_mm512_mul_pd(r2, y), inv, one);
+    const __m128i bytes = _mm_maskz_loadu_epi8(in_row, flags + t);
+    const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(bytes, bytes));
+    __m512d limit = s0;
+    if (ALPHA) {
+      const __m512d raise = _mm512_mask_mul_pd(no_raise, was, minus_alpha, s);
+      _mm512_storeu_pd(ra + t, _mm512_max_pd(_mm512_loadu_pd(ra + t), raise));
+      _mm512_storeu_pd(p.raise_next + b + t, _mm512_max_pd(_mm512_loadu_pd(p.raise_next + b + t), raise));
+      limit = _mm512_add_pd(s0, _mm512_min_pd(_mm512_loadu_pd(p.raise + a + t), _mm512_loadu_pd(p.raise + b + t)));
+    }
+    const __mmask8 live = was & static_cast<__mmask8>(~_mm512_cmp_pd_mask(s, limit, _CMP_GT_OQ));
+    if (live != was) {
+      _mm_mask_storeu_epi8(flags + t, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
+      lost += __builtin_popcount(static_cast<unsigned>(was & ~live));
+    }
+    const __m512d fr = _mm512_maskz_mul_pd(live, _mm512_mul_pd(k_over_xi, s), y);
+    if (WITH_ENERGY) {
+      const __m512d s_live = _mm512_maskz_mov_pd(live, s);
+      sum_s2 = _mm512_fmadd_pd(s_live, s_live, sum_s2);
+    }
+    _mm512_storeu_pd(ax + t, _mm512_fmadd_pd(fr, dx, _mm512_loadu_pd(ax + t)));
+    _mm512_storeu_pd(ay + t, _mm512_fmadd_pd(fr, dy, _mm512_loadu_pd(ay + t)));
+    _mm512_storeu_pd(az + t, _mm512_fmadd_pd(fr, dz, _mm512_loadu_pd(az + t)));
+    _mm512_storeu_pd(p.fx + b + t, _mm512_fnmadd_pd(fr, dx, _mm512_loadu_pd(p.fx + b + t)));
+    _mm512_storeu_pd(p.fy + b + t, _mm512_fnmadd_pd(fr, dy, _mm512_loadu_pd(p.fy + b + t)));
+    _mm512_storeu_pd(p.fz + b + t, _mm512_fnmadd_pd(fr, dz, _mm512_loadu_pd(p.fz + b + t)));
+  }
+  lost_out += lost;
+  return WITH_ENERGY ? 0.5 * o.stiffness_length * _mm512_reduce_add_pd(sum_s2) : 0.0;
+}
+
+// Mixed precision: s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) as in sweep_offset.
+template <bool WITH_ENERGY, bool ALPHA>
+[[gnu::always_inline]] inline __attribute__((target(PDEM_AVX512))) double
+sweep_offset_avx512(int n, const RowOffset &o, const RowPointsMixed &p, int a, int b, std::uint8_t *flags, float *own,
+                    int row_length, int &lost_out)
+{
+  const float ex = o.ref[0], ey = o.ref[1], ez = o.ref[2];
+  const float len_value = std::sqrt(ex * ex + ey * ey + ez * ez);
+  const __m512 ref_x = _mm512_set1_ps(ex), ref_y = _mm512_set1_ps(ey), ref_z = _mm512_set1_ps(ez);
+  const __m512 len = _mm512_set1_ps(len_value), inv = _mm512_set1_ps(1.0f / len_value);
+  const __m512 k_over_xi = _mm512_set1_ps(static_cast<float>(o.stiffness_length * o.inv_ref_length));
+  const __m512 s0 = _mm512_set1_ps(static_cast<float>(o.crit_stretch));
+  const __m512 minus_alpha = _mm512_set1_ps(static_cast<float>(-o.alpha));
+  const __m512 two = _mm512_set1_ps(2.0f), three_halves = _mm512_set1_ps(1.5f), half = _mm512_set1_ps(0.5f);
+  const __m512 r2_floor = _mm512_set1_ps(1e-30f), no_raise = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
+  float *ax = own, *ay = ax + row_length, *az = ay + row_length, *ra = az + row_length;
+  __m512 sum_s2 = _mm512_setzero_ps();
+  int lost = 0;
+  for (int t = 0; t < n; t += 16) {
+    const __mmask16 in_row = n - t >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - t)) - 1);
+    const __m512 hx = _mm512_sub_ps(_mm512_loadu_ps(p.x + b + t), _mm512_loadu_ps(p.x + a + t));
+    const __m512 hy = _mm512_sub_ps(_mm512_loadu_ps(p.y + b + t), _mm512_loadu_ps(p.y + a + t));
+    const __m512 hz = _mm512_sub_ps(_mm512_loadu_ps(p.z + b + t), _mm512_loadu_ps(p.z + a + t));
+    const __m512 dx = _mm512_add_ps(ref_x, hx), dy = _mm512_add_ps(ref_y, hy), dz = _mm512_add_ps(ref_z, hz);
+    const __m512 r2 = _mm512_max_ps(_mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz))), r2_floor);
+    __m512 y = _mm512_rsqrt14_ps(r2);
+    y = _mm512_mul_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(y, y), three_halves));
+    const __m512 rr = _mm512_mul_ps(r2, y);
+    const __m512 grown = _mm512_fmadd_ps(
+        hx, _mm512_fmadd_ps(two, ref_x, hx),
+        _mm512_fmadd_ps(hy, _mm512_fmadd_ps(two, ref_y, hy), _mm512_mul_ps(hz, _mm512_fmadd_ps(two, ref_z, hz))));
+    const __m512 sum = _mm512_add_ps(rr, len);
+    __m512 q = _mm512_rcp14_ps(sum);
+    q = _mm512_mul_ps(q, _mm512_fnmadd_ps(sum, q, two));
+    const __m512 s = _mm512_mul_ps(_mm512_mul_ps(grown, inv), q);
+    const __m128i bytes = _mm_maskz_loadu_epi8(in_row, flags + t);
+    const __mmask16 was = _mm_test_epi8_mask(bytes, bytes);
+    __m512 limit = s0;
+    if (ALPHA) {
+      const __m512 raise = _mm512_mask_mul_ps(no_raise, was, minus_alpha, s);
+      _mm512_storeu_ps(ra + t, _mm512_max_ps(_mm512_loadu_ps(ra + t), raise));
+      _mm512_storeu_ps(p.raise_next + b + t, _mm512_max_ps(_mm512_loadu_ps(p.raise_next + b + t), raise));
+      limit = _mm512_add_ps(s0, _mm512_min_ps(_mm512_loadu_ps(p.raise + a + t), _mm512_loadu_ps(p.raise + b + t)));
+    }
+    const __mmask16 live = was & static_cast<__mmask16>(~_mm512_cmp_ps_mask(s, limit, _CMP_GT_OQ));
+    if (live != was) {
+      _mm_mask_storeu_epi8(flags + t, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
+      lost += __builtin_popcount(static_cast<unsigned>(was & ~live));
+    }
+    const __m512 fr = _mm512_maskz_mul_ps(live, _mm512_mul_ps(k_over_xi, s), y);
+    if (WITH_ENERGY) {
+      const __m512 s_live = _mm512_maskz_mov_ps(live, s);
+      sum_s2 = _mm512_fmadd_ps(s_live, s_live, sum_s2);
+    }
+    _mm512_storeu_ps(ax + t, _mm512_fmadd_ps(fr, dx, _mm512_loadu_ps(ax + t)));
+    _mm512_storeu_ps(ay + t, _mm512_fmadd_ps(fr, dy, _mm512_loadu_ps(ay + t)));
+    _mm512_storeu_ps(az + t, _mm512_fmadd_ps(fr, dz, _mm512_loadu_ps(az + t)));
+    _mm512_storeu_ps(p.fx + b + t, _mm512_fnmadd_ps(fr, dx, _mm512_loadu_ps(p.fx + b + t)));
+    _mm512_storeu_ps(p.fy + b + t, _mm512_fnmadd_ps(fr, dy, _mm512_loadu_ps(p.fy + b + t)));
+    _mm512_storeu_ps(p.fz + b + t, _mm512_fnmadd_ps(fr, dz, _mm512_loadu_ps(p.fz + b + t)));
+  }
+  lost_out += lost;
+  return WITH_ENERGY ? 0.5 * o.stiffness_length * static_cast<double>(_mm512_reduce_add_ps(sum_s2)) : 0.0;
+}
+
+// The offsets of a row inside one function: the per-offset constants stay in registers and no
+// call is made per offset (the benchmark's rows are 55 points long, 57 offsets each).
+template <class Real, bool WITH_ENERGY, bool ALPHA>
+__attribute__((target(PDEM_AVX512))) double sweep_row_avx512(PDEM_ROW_ARGS(Real))
+{
+  const Row &row = bonds.rows[r];
+  const int n = row.length, i0 = row.start;
+  start_row(n, own, ALPHA);
+  double energy = 0.0;
+  for (int q = 0; q < row.noffsets; q++) {
+    const RowOffset &o = bonds.offsets[row.first_offset + q];
+    int lost = 0;
+    energy += sweep_offset_avx512<WITH_ENERGY, ALPHA>(n, o, p, i0, i0 + o.offset,
+                                                       flags + row.first_bond + static_cast<long>(q) * n, own, n, lost);
+    if (lost > 0) over_limit.emplace_back(r, q);
+  }
+  finish_row(n, i0, own, p, ALPHA);
+  return energy;
+}
+#undef PDEM_AVX512
+
+bool cpu_has(RowIsa isa)
+{
+  __builtin_cpu_init();    // in case this runs before libgcc's own initialiser
+  switch (isa) {
+    case RowIsa::portable: return true;
+    case RowIsa::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case RowIsa::avx512:
+      return cpu_has(RowIsa::avx2) && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  }
+  return false;
+}
+#else
+bool cpu_has(RowIsa isa) { return isa == RowIsa::portable; }
+#endif
+#undef PDEM_ROW_ARGS
+
+// The (energy, alpha) instance of a row sweep for this instruction set.
+template <class Real> RowSweep<Real> pick_row_sweep(RowIsa isa, bool with_energy, bool alpha)
+{
+#define PDEM_PICK(name)                                                                            \
+  return alpha ? (with_energy ? &name<Real, true, true> : &name<Real, false, true>)                \
+               : (with_energy ? &name<Real, true, false> : &name<Real, false, false>)
+#ifdef PDEM_ROWS_X86
+  if (isa == RowIsa::avx512) PDEM_PICK(sweep_row_avx512);
+  if (isa == RowIsa::avx2) PDEM_PICK(sweep_row_avx2);
+#endif
+  PDEM_PICK(sweep_row_portable);
+#undef PDEM_PICK
+}
+
+template <class Real>
+double sweep_rows(RowBonds &bonds, const PointsOf<Real> &p, OverLimit &over_limit, bool with_energy, RowIsa isa)
+{
+  const auto sweep = pick_row_sweep<Real>(isa, with_energy, bonds.any_alpha);
+  std::vector<Real> own;
+  double energy = 0.0;
   for (int r = 0; r < static_cast<int>(bonds.rows.size()); r++) {
-    const Row &row = bonds.rows[r];
-    const int n = row.length, i0 = row.start;
-    if (static_cast<int>(own.size()) < 4 * n) own.resize(4 * n);
-    Real *ax = own.data(), *ay = ax + n, *az = ay + n, *ra = az + n;
-    for (int t = 0; t < 3 * n; t++) ax[t] = 0;
-    if (alpha)
-      for (int t = 0; t < n; t++) ra[t] = -std::numeric_limits<Real>::infinity();
-    for (int q = 0; q < row.noffsets; q++) {
-      const RowOffset &o = bonds.offsets[row.first_offset + q];
-      const int j0 = i0 + o.offset;
-      double lost = 0.0;
-      energy += sweep(n, o, p.x + i0, p.y + i0, p.z + i0, p.x + j0, p.y + j0, p.z + j0,
-                      flags + row.first_bond + static_cast<long>(q) * n, ax, ay, az, p.fx + j0, p.fy + j0,
-                      p.fz + j0, alpha ? p.raise + i0 : nullptr, alpha ? p.raise + j0 : nullptr, ra,
-                      alpha ? p.raise_next + j0 : nullptr, lost);
-      if (lost > 0.0) over_limit.emplace_back(r, q);
-    }
-    for (int t = 0; t < n; t++) {
-      p.fx[i0 + t] += ax[t];
-      p.fy[i0 + t] += ay[t];
-      p.fz[i0 + t] += az[t];
-    }
-    if (alpha)
-      for (int t = 0; t < n; t++) p.raise_next[i0 + t] = std::max(p.raise_next[i0 + t], ra[t]);
+    const size_t need = 4 * static_cast<size_t>(bonds.rows[r].length) + row_padding;
+    if (own.size() < need) own.resize(need);
+    energy += sweep(bonds, r, p, bonds.intact.data(), own.data(), over_limit);
   }
   return energy;
 }
 
 }    // namespace
 
-double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pair<int, int>> &over_limit,
-                       bool with_energy)
+bool row_isa_available(RowIsa isa) { return cpu_has(isa); }
+
+const char *row_isa_name(RowIsa isa)
 {
-  return sweep_rows<double>(bonds, p, over_limit, with_energy);
+  return isa == RowIsa::avx512 ? "avx512" : isa == RowIsa::avx2 ? "avx2" : "portable";
 }
 
-double row_bond_forces(RowBonds &bonds, const RowPointsMixed &p, std::vector<std::pair<int, int>> &over_limit,
-                       bool with_energy)
+RowIsa best_row_isa()
 {
-  return sweep_rows<float>(bonds, p, over_limit, with_energy);
+  static const RowIsa best = [] {
+    RowIsa cap = RowIsa::avx512;
+    if (const char *asked = std::getenv("PDEM_ROWS_ISA"))
+      for (RowIsa isa : {RowIsa::portable, RowIsa::avx2, RowIsa::avx512})
+        if (std::strcmp(asked, row_isa_name(isa)) == 0) cap = isa;
+    for (RowIsa isa : {RowIsa::avx512, RowIsa::avx2})
+      if (isa <= cap && cpu_has(isa)) return isa;
+    return RowIsa::portable;
+  }();
+  return best;
 }
 
-void RowBonds::use_mixed_flags()
+double row_bond_forces(RowBonds &bonds, const RowPoints &p, OverLimit &over_limit, bool with_energy, RowIsa isa)
 {
-  intact_mixed.assign(intact.begin(), intact.end());
-  std::vector<double>().swap(intact);
+  return sweep_rows<double>(bonds, p, over_limit, with_energy, isa);
+}
+
+double row_bond_forces(RowBonds &bonds, const RowPointsMixed &p, OverLimit &over_limit, bool with_energy, RowIsa isa)
+{
+  return sweep_rows<float>(bonds, p, over_limit, with_energy, isa);
 }
 
 }    // namespace PDEM

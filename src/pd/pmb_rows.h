@@ -34,16 +34,21 @@ struct Row {
 struct RowBonds {
   std::vector<Row> rows;
   std::vector<RowOffset> offsets;
-  std::vector<double> intact;    // per row slot: 1 for a bond until it breaks, then 0; 0 for a hole
-  std::vector<float> intact_mixed;    // the same for the mixed-precision sweep (then `intact` is empty)
+  // Per row slot: 1 for a bond until it breaks, then 0; 0 for a hole. One byte, for either
+  // precision: the sweep streams the flags every step, and as doubles they were a third of its
+  // memory traffic.
+  std::vector<std::uint8_t> intact;
   long nbonds = 0;               // slots that held a bond when the rows were compiled
   bool any_alpha = false;        // some offset has alpha > 0: the sweep keeps the raises
   long size() const { return static_cast<long>(intact.size()); }    // while compiling
-  bool slot_intact(long k) const { return intact.empty() ? intact_mixed[k] != 0.0f : intact[k] != 0.0; }
-  void clear_slot(long k) { intact.empty() ? (void) (intact_mixed[k] = 0.0f) : (void) (intact[k] = 0.0); }
-  // Moves the flags to intact_mixed (after compiling, for the mixed sweep).
-  void use_mixed_flags();
+  bool slot_intact(long k) const { return intact[k] != 0; }
+  void clear_slot(long k) { intact[k] = 0; }
 };
+
+// Every per-point array below must extend row_padding elements past the last point (any values,
+// finite): the AVX-512 loop works on whole vectors and reads, and writes back unchanged, the
+// elements past a row's end.
+constexpr int row_padding = 16;
 
 // Per-point arrays in row numbering.
 struct RowPoints {
@@ -66,14 +71,27 @@ struct RowPointsMixed {
   float *raise_next = nullptr;
 };
 
+// The row loop's instruction sets, from the portable x86-64 (or other) build up. The best one the
+// CPU has is used, at most the one named by the environment variable PDEM_ROWS_ISA (portable,
+// avx2 or avx512: same-machine A/B timing, comparisons against the portable loop).
+//   avx2    AVX2 + FMA: the portable loop's arithmetic, 4 doubles (8 floats) per instruction
+//   avx512  AVX-512 F/DQ/BW/VL: 8 doubles (16 floats); 1/r from the reciprocal-square-root
+//           estimate and Newton steps instead of a square root and a division (within 2 ulp of
+//           the correctly rounded r: the forces differ from the other loops in the last bits)
+enum class RowIsa { portable, avx2, avx512 };
+RowIsa best_row_isa();                   // what the CPU has, capped by PDEM_ROWS_ISA
+bool row_isa_available(RowIsa isa);      // the CPU has it (and this build has its loop)
+const char *row_isa_name(RowIsa isa);
+
 // Forces of every intact row bond: adds to p.fx, p.fy, p.fz (both ends) and returns the sum of
 // 1/2 k s^2 over them (0 unless with_energy). A bond stretched past s0 + min(raise_i, raise_j)
 // gets no force and its intact flag becomes 0 here; the (row, offset index) pairs where that
 // happened are reported in `over_limit` for the caller to break the bonds in its own storage.
+// `isa` must be available.
 double row_bond_forces(RowBonds &bonds, const RowPoints &p, std::vector<std::pair<int, int>> &over_limit,
-                       bool with_energy);
+                       bool with_energy, RowIsa isa = best_row_isa());
 double row_bond_forces(RowBonds &bonds, const RowPointsMixed &p, std::vector<std::pair<int, int>> &over_limit,
-                       bool with_energy);
+                       bool with_energy, RowIsa isa = best_row_isa());
 
 }    // namespace PDEM
 
