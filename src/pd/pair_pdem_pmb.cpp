@@ -786,7 +786,7 @@ template <class Real> Real saturated(double v)
 // The row sweep on copies in row numbering: positions (double) or displacements from the anchors
 // (mixed), forces added back to atom->f, alpha's raises into s0_next.
 template <class Real>
-double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy)
+double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy, double *virial)
 {
   constexpr bool mixed = std::is_same_v<Real, float>;
   const int n = static_cast<int>(row_point.size());
@@ -818,6 +818,17 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
   for (int k = 0; k < n; k++) {
     const int i = row_point[k];
     f[3 * i] += FX[k], f[3 * i + 1] += FY[k], f[3 * i + 2] += FZ[k];
+  }
+  // Row bonds join local points only: their virial is sum x_i (x) f_i over the row points.
+  if (virial) {
+    double v[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int k = 0; k < n; k++) {
+      const double *xi = &x[3 * row_point[k]];
+      const double fk[3] = {FX[k], FY[k], FZ[k]};
+      v[0] += xi[0] * fk[0], v[1] += xi[1] * fk[1], v[2] += xi[2] * fk[2];
+      v[3] += xi[0] * fk[1], v[4] += xi[0] * fk[2], v[5] += xi[1] * fk[2];
+    }
+    for (int c = 0; c < 6; c++) virial[c] += v[c];
   }
   if (row_bonds.any_alpha)
     for (int k = 0; k < n; k++)
@@ -879,12 +890,12 @@ void PairPMB::recentre_rows()
 
 // The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
 // past their limit are broken through break_bond() as in the list.
-double PairPMB::eval_rows(bool with_energy)
+double PairPMB::eval_rows(bool with_energy, double *virial)
 {
   if (row_bonds.rows.empty()) return 0.0;
   rows_over_limit.clear();
-  const double energy = mixed_precision ? sweep_rows<float>(row_coords_mixed, row_forces_mixed, with_energy)
-                                        : sweep_rows<double>(row_coords, row_forces, with_energy);
+  const double energy = mixed_precision ? sweep_rows<float>(row_coords_mixed, row_forces_mixed, with_energy, virial)
+                                        : sweep_rows<double>(row_coords, row_forces, with_energy, virial);
   for (const auto &[r, q] : rows_over_limit) {
     const Row row = row_bonds.rows[r];
     const RowOffset o = row_bonds.offsets[row.first_offset + q];
@@ -1095,7 +1106,10 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
 
   // Tallies live in locals: members would be reloaded after every store through f.
   double energy_sum = 0.0, vghost[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  if (TALLY == int(Tally::global) && want_virial) force_before.assign(f, f + 3 * nlocal);
+  // The list alone tallies its virial from the force change of each atom (cheaper than per bond for
+  // millions of bonds); rows tally theirs, and the few bonds left to the list with them, per bond.
+  constexpr bool VIRIAL_PER_BOND = ROWS;
+  if (TALLY == int(Tally::global) && want_virial && !VIRIAL_PER_BOND) force_before.assign(f, f + 3 * nlocal);
   double *const point_s0 = atom->s0;
   if (ALPHA) {
     s0_next.assign(nlocal, -HUGE_VAL);
@@ -1103,8 +1117,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
-  // After force_before: the virial sees row forces too.
-  if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global);
+  if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global, want_virial ? vghost : nullptr);
   const int *const first = ROWS ? rest_first.data() : first_bond.data();
   const int *const rest = rest_bonds.data();
   if (ROWS && rest_copies_stale) copy_rest_bonds();
@@ -1177,20 +1190,19 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
         // 1/2 k s^2 xi, with k xi kept per bond so that no division is needed here.
         const double w = laws::bond_energy(bond.stiffness_length, s_el, 1.0);
         energy_sum += share * w;
-        if (PER_ATOM) {
-          if (per_atom_energy) {
-            eatom[i] += 0.5 * w;
-            if (local_pair) eatom[j] += 0.5 * w;
-          }
-          if (want_virial) {
-            const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz,
-                                 -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
-            for (int k = 0; k < 6; k++) vghost[k] += share * v[k];
-            if (per_atom_virial) {
-              for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
-              if (local_pair)
-                for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
-            }
+        if (PER_ATOM && per_atom_energy) {
+          eatom[i] += 0.5 * w;
+          if (local_pair) eatom[j] += 0.5 * w;
+        }
+        if ((PER_ATOM || VIRIAL_PER_BOND) && want_virial) {
+          // -(x_j - x_i) (x) f_b, halved for a bond whose partner's rank tallies the other half.
+          const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz,
+                               -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
+          for (int k = 0; k < 6; k++) vghost[k] += share * v[k];
+          if (PER_ATOM && per_atom_virial) {
+            for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
+            if (local_pair)
+              for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
           }
         } else if (!local_pair && want_virial) {
           // Correction of the f.r sum for a bond whose force acts on i only: -1/2 (x_i + x_j) (x) f_b.
@@ -1214,7 +1226,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   if (eflag_global) eng_vdwl += energy_sum;
   if (vflag_global) {
     for (int k = 0; k < 6; k++) virial[k] += vghost[k];
-    if (!PER_ATOM) {
+    if (!PER_ATOM && !VIRIAL_PER_BOND) {
       // Bond forces on local atoms: f now minus f before this style.
       for (int i = 0; i < nlocal; i++) {
         const double *xi = &x[3 * i];

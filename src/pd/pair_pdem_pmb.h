@@ -143,8 +143,11 @@ class PairPMB : public LAMMPS_NS::Pair {
   void recentre_rows();
   std::vector<std::pair<int, int>> rows_over_limit;
   void compile_rows();
-  double eval_rows(bool with_energy);    // energy only when the step tallies it
-  template <class Real> double sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy);
+  // Energy only when the step tallies it; the rows' virial (sum x_i (x) f_i) added to `virial`
+  // when it is not null.
+  double eval_rows(bool with_energy, double *virial);
+  template <class Real>
+  double sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy, double *virial);
   double bond_list_bytes() const;
   void clear_row_bond(int i, int j);
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
@@ -160,7 +163,7 @@ class PairPMB : public LAMMPS_NS::Pair {
   std::vector<int> intact_bonds;        // per local point: its intact listed bonds
   bool families_built = false;    // this pair style has used families (they must not vanish)
   LAMMPS_NS::bigint nbroken = 0;
-  std::vector<double> force_before;    // f of local atoms before this style, for the virial
+  std::vector<double> force_before;    // f of local atoms before this style, for the list's virial
 
   void allocate();
   void derive_pair(int i, int j);

@@ -895,58 +895,80 @@ TEST(PairPMB, BadInputGivesClearErrors)
   }
 }
 
-// The virial (pressure tensor) of a deformed periodic block, from the global tally (f.r over
-// local atoms plus ghost-bond corrections) and from the per-atom tally (compute stress/atom),
-// against a brute-force sum over bonds in the test: W_ab = -sum_bonds c s V^2 d_a d_b / |d|.
+// The virial (pressure tensor) of a deformed block, from the global tally and from the per-atom
+// tally (compute stress/atom), against a brute-force sum over bonds in the test:
+// W_ab = -sum_bonds c s V^2 d_a d_b / |d|. Periodic, 6 x 6 x 6 points: the general list (f.r over
+// local atoms plus ghost-bond corrections). Shrink-wrapped, 12 x 8 x 8: most bonds in lattice
+// rows, whose virial is sum x_i f_i over row points, and the rest (and on 2 ranks those to
+// ghosts, halved) per bond.
 TEST(PairPMB, VirialMatchesBruteForceSum)
 {
   const double dx = 0.001, delta = 2.0001 * dx;
-  const int n = 6;    // periodic: the box (6 dx) exceeds twice the horizon
-  const double L = n * dx, V = dx * dx * dx, c = micromodulus(delta);
-  auto scene = [&](LammpsSession &lmp, const std::string &computes) {
-    lmp.run(block(dx, n, n, n, fmt::format("pdem/pmb {} partial_volume no", delta),
-                  fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho), "p p p"));
-    lmp.run("region all block 0 6 0 6 0 6\nrun 0\ndisplace_atoms all random 2e-5 2e-5 2e-5 99 units box\n" + computes +
-            "\nthermo_style custom step pe c_p\nrun 0");
+  const double V = dx * dx * dx, c = micromodulus(delta);
+  struct Case {
+    const char *boundary;
+    int nx, ny, nz;
   };
-  std::vector<double> x, p_global(6);
-  {
-    LammpsSession lmp;
-    scene(lmp, "compute p all pressure NULL virial");
-    x = lmp.gather("x", 3);
-    for (int k = 0; k < 6; k++) p_global[k] = lmp.global_compute("p", k);
-  }
-  // Brute force from the positions, with the reference lattice giving the families.
-  const int N = static_cast<int>(x.size() / 3);
-  double W[6] = {0, 0, 0, 0, 0, 0};
-  auto wrap = [&](double d) { return d - L * std::round(d / L); };
-  for (int i = 0; i < N; i++)
-    for (int j = i + 1; j < N; j++) {
-      double d[3], d0 = 0.0;
-      for (int k = 0; k < 3; k++) {
-        d[k] = wrap(x[3 * j + k] - x[3 * i + k]);
-        const double ref = dx * std::round(d[k] / dx);    // displacements (2e-5) << dx
-        d0 += ref * ref;
-      }
-      d0 = std::sqrt(d0);
-      if (d0 > delta) continue;
-      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double fr = c * ((r - d0) / d0) * V * V / r;
-      const int a[6] = {0, 1, 2, 0, 0, 1}, b[6] = {0, 1, 2, 1, 2, 2};
-      for (int k = 0; k < 6; k++) W[k] -= fr * d[a[k]] * d[b[k]];
+  for (const Case &scene_case : {Case{"p p p", 6, 6, 6}, Case{"s s s", 12, 8, 8}}) {
+    SCOPED_TRACE(std::string("boundary ") + scene_case.boundary);
+    const bool periodic = scene_case.boundary[0] == 'p';    // the box (6 dx) exceeds twice the horizon
+    const double Lx = scene_case.nx * dx, Ly = scene_case.ny * dx, Lz = scene_case.nz * dx;
+    auto scene = [&](LammpsSession &lmp, const std::string &computes) {
+      lmp.run(block(dx, scene_case.nx, scene_case.ny, scene_case.nz,
+                    fmt::format("pdem/pmb {} partial_volume no", delta),
+                    fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho), scene_case.boundary));
+      lmp.run("run 0\ndisplace_atoms all random 2e-5 2e-5 2e-5 99 units box\ncompute rows all pair pdem/pmb\n" +
+              computes + "\nthermo_style custom step pe c_p c_rows[1]\nrun 0");
+    };
+    std::vector<double> x, p_global(6);
+    {
+      LammpsSession lmp;
+      scene(lmp, "compute p all pressure NULL virial");
+      x = lmp.gather("x", 3);
+      for (int k = 0; k < 6; k++) p_global[k] = lmp.global_compute("p", k);
+      // 13 x 9 x 9 points, about 14,000 bonds: rows hold 12,699 on 1 rank, 4,863 on 2 (measured).
+      int np = 1;
+      MPI_Comm_size(MPI_COMM_WORLD, &np);
+      if (periodic) EXPECT_EQ(lmp.global_compute("rows", 0), 0.0) << "bonds in rows";
+      else EXPECT_GT(lmp.global_compute("rows", 0), np == 1 ? 10000.0 : 3000.0) << "bonds in rows";
     }
-  const double volume = L * L * L;
-  // Round-off: the f.r form sums x_i f_i with |x| ~ L against bond terms ~ dx: ~1e-12 relative.
-  const double scale = std::fabs(W[0]) / volume;
-  for (int k = 0; k < 6; k++)
-    EXPECT_NEAR(p_global[k], W[k] / volume, 1e-9 * scale) << "global tally, component " << k;
-  LammpsSession per_atom;
-  scene(per_atom, "compute p all pressure NULL virial\ncompute s all stress/atom NULL virial\n"
-                  "compute ssum all reduce sum c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
-  for (int k = 0; k < 6; k++) {
-    EXPECT_NEAR(per_atom.global_compute("p", k), W[k] / volume, 1e-9 * scale) << "per-atom tally, component " << k;
-    // compute stress/atom is minus the per-atom virial (pressure * volume units).
-    EXPECT_NEAR(-per_atom.global_compute("ssum", k), W[k], 1e-9 * scale * volume) << "stress/atom sum " << k;
+    // Brute force from the positions, with the reference lattice giving the families.
+    const int N = static_cast<int>(x.size() / 3);
+    double W[6] = {0, 0, 0, 0, 0, 0};
+    const double box[3] = {Lx, Ly, Lz};
+    auto wrap = [&](double d, int k) { return periodic ? d - box[k] * std::round(d / box[k]) : d; };
+    for (int i = 0; i < N; i++)
+      for (int j = i + 1; j < N; j++) {
+        double d[3], d0 = 0.0;
+        for (int k = 0; k < 3; k++) {
+          d[k] = wrap(x[3 * j + k] - x[3 * i + k], k);
+          const double ref = dx * std::round(d[k] / dx);    // displacements (2e-5) << dx
+          d0 += ref * ref;
+        }
+        d0 = std::sqrt(d0);
+        if (d0 > delta) continue;
+        const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double fr = c * ((r - d0) / d0) * V * V / r;
+        const int a[6] = {0, 1, 2, 0, 0, 1}, b[6] = {0, 1, 2, 1, 2, 2};
+        for (int k = 0; k < 6; k++) W[k] -= fr * d[a[k]] * d[b[k]];
+      }
+    // The shrink-wrapped box is the points' extent, whatever LAMMPS pads it by: the pressure
+    // times the volume LAMMPS used is compared, through the volume from compute pressure's own
+    // ratio of the two tallies below (both divide by the same volume).
+    const double volume = Lx * Ly * Lz;
+    // Round-off: the f.r form sums x_i f_i with |x| ~ L against bond terms ~ dx: ~1e-12 relative.
+    const double scale = std::fabs(W[0]);
+    LammpsSession per_atom;
+    scene(per_atom, "compute p all pressure NULL virial\ncompute s all stress/atom NULL virial\n"
+                    "compute ssum all reduce sum c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
+    // compute stress/atom is minus the per-atom virial (pressure * volume units), with no volume.
+    for (int k = 0; k < 6; k++)
+      EXPECT_NEAR(-per_atom.global_compute("ssum", k), W[k], 1e-9 * scale) << "stress/atom sum " << k;
+    const double box_volume = periodic ? volume : -per_atom.global_compute("ssum", 0) / per_atom.global_compute("p", 0);
+    for (int k = 0; k < 6; k++) {
+      EXPECT_NEAR(p_global[k] * box_volume, W[k], 1e-9 * scale) << "global tally, component " << k;
+      EXPECT_NEAR(per_atom.global_compute("p", k) * box_volume, W[k], 1e-9 * scale) << "per-atom tally, component " << k;
+    }
   }
 }
 
