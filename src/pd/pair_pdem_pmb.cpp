@@ -729,10 +729,11 @@ void PairPMB::compile_rows()
       for (const Slot &slot : table) {
         row_bonds.offsets.push_back({slot.offset, slot.bond->stiffness_length, slot.bond->inv_ref_length,
                                      slot.bond->crit_stretch, slot.alpha});
-        if (mixed)
-          for (int d = 0; d < 3; d++)
-            row_bonds.offsets.back().ref[d] =
-                static_cast<float>(anchor_step(slot.first_point, slot.first_point + slot.offset, d));
+        if (mixed) {
+          double bond[3];
+          for (int d = 0; d < 3; d++) bond[d] = anchor_step(slot.first_point, slot.first_point + slot.offset, d);
+          row_bonds.offsets.back().set_reference(bond);
+        }
       }
       row_bonds.intact.resize(row_bonds.intact.size() + static_cast<size_t>(row.noffsets) * length, 0);
       for (int t = 0; t < length; t++) {

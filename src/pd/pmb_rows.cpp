@@ -47,7 +47,7 @@ template <class Real, bool WITH_ENERGY, bool ALPHA>
   // Mixed (pmb_rows.h): xi..zj hold displacements u, not positions; the reference bond of the row
   // and |xi| of that single-precision vector itself, so that the stretch is exactly 0 at eta = 0.
   const Real ex = o.ref[0], ey = o.ref[1], ez = o.ref[2];
-  const Real len = std::sqrt(ex * ex + ey * ey + ez * ez);
+  const Real len = o.ref_length;
   const Real inv = MIXED ? Real(1) / len : static_cast<Real>(o.inv_ref_length);
   const Real k_over_xi = static_cast<Real>(o.stiffness_length * o.inv_ref_length);
   const Real s0 = static_cast<Real>(o.crit_stretch), alpha = static_cast<Real>(o.alpha);
@@ -176,152 +176,182 @@ __attribute__((target("avx2,fma"))) double sweep_row_avx2(PDEM_ROW_ARGS(Real))
   return sweep_row<Real, WITH_ENERGY, ALPHA>(bonds, r, p, flags, own, over_limit);
 }
 
-// AVX-512: the same bond law on whole vectors, the flags as bit masks (8 doubles or 16 floats
-// per instruction). 1/r comes from the 14-bit reciprocal-square-root estimate refined by Newton
-// steps (two in double, one in float), 1/(r + |xi|) of the mixed stretch likewise from the
-// reciprocal estimate: the square root and the divisions share one divider unit, which bounded
-// this loop (on a Sapphire Rapids core, 8.0 ms of the benchmark's 10.7 ms step, against 6.0 ms so).
-// Whole vectors also past a row's end (row_padding): their flags are read as 0, so their forces
-// are 0 and their raises -inf, and the arrays there are written back unchanged; masked stores
-// would have kept the next offset's loads of the same accumulators from forwarding.
+// AVX-512: the same bond law on whole vectors (8 doubles or 16 floats), the flags as bit masks,
+// with three changes that each paid on a Sapphire Rapids core (benchmark cylinder, double
+// precision, alpha 0.25, row loop per step: AVX2 8.0 ms, these 5.1 ms):
+// - 1/r from the 14-bit reciprocal-square-root estimate refined by Newton steps (two in double,
+//   one in float), and the mixed stretch's 1/(r + |xi|) likewise from the reciprocal estimate:
+//   the square root and the divisions share one divider unit, which bounded the loop;
+// - one vector of the row's points at a time through all the row's offsets: their positions and
+//   raises, and their force and raise sums, stay in registers, so that a bond costs the loads and
+//   stores of its partners' values only (0.8 ms of the 5.9 that an offset-by-offset order took);
+// - whole vectors also past a row's end (row_padding): their flags are read as 0, and the sums
+//   take only intact bonds' lanes (merge-masked FMA, so that any values there, inf or NaN
+//   included, are written back unchanged; masked stores kept the next offset's loads of the same
+//   values from forwarding).
 #define PDEM_AVX512 "avx512f,avx512dq,avx512bw,avx512vl,avx2,fma"
-template <bool WITH_ENERGY, bool ALPHA>
-[[gnu::always_inline]] inline __attribute__((target(PDEM_AVX512))) double
-sweep_offset_avx512(int n, const RowOffset &o, const RowPoints &p, int a, int b, std::uint8_t *flags, double *own,
-                    int row_length, int &lost_out)
+
+// (row, offset) q broke a bond: reported once per row (breaks are rare, the search short).
+inline void report_over_limit(OverLimit &over_limit, size_t row_first_report, int r, int q)
 {
-  const __m512d inv = _mm512_set1_pd(o.inv_ref_length);
-  const __m512d k_over_xi = _mm512_set1_pd(o.stiffness_length * o.inv_ref_length);
-  const __m512d s0 = _mm512_set1_pd(o.crit_stretch), minus_alpha = _mm512_set1_pd(-o.alpha);
-  const __m512d one = _mm512_set1_pd(1.0), three_halves = _mm512_set1_pd(1.5), half = _mm512_set1_pd(0.5);
-  const __m512d r2_floor = _mm512_set1_pd(1e-200), no_raise = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
-  double *ax = own, *ay = ax + row_length, *az = ay + row_length, *ra = az + row_length;
-  __m512d sum_s2 = _mm512_setzero_pd();
-  int lost = 0;
-  for (int t = 0; t < n; t += 8) {
-    const __mmask8 in_row = n - t >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - t)) - 1);
-    const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(p.x + b + t), _mm512_loadu_pd(p.x + a + t));
-    const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(p.y + b + t), _mm512_loadu_pd(p.y + a + t));
-    const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(p.z + b + t), _mm512_loadu_pd(p.z + a + t));
-    const __m512d r2 = _mm512_max_pd(_mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz))), r2_floor);
-    const __m512d h = _mm512_mul_pd(half, r2);
-    __m512d y = _mm512_rsqrt14_pd(r2);
-    y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
-    y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
-    const __m512d s = _mm512_fmsub_pd(_mm512_mul_pd(r2, y), inv, one);
-    const __m128i bytes = _mm_maskz_loadu_epi8(in_row, flags + t);
-    const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(bytes, bytes));
-    __m512d limit = s0;
-    if (ALPHA) {
-      const __m512d raise = _mm512_mask_mul_pd(no_raise, was, minus_alpha, s);
-      _mm512_storeu_pd(ra + t, _mm512_max_pd(_mm512_loadu_pd(ra + t), raise));
-      _mm512_storeu_pd(p.raise_next + b + t, _mm512_max_pd(_mm512_loadu_pd(p.raise_next + b + t), raise));
-      limit = _mm512_add_pd(s0, _mm512_min_pd(_mm512_loadu_pd(p.raise + a + t), _mm512_loadu_pd(p.raise + b + t)));
-    }
-    const __mmask8 live = was & static_cast<__mmask8>(~_mm512_cmp_pd_mask(s, limit, _CMP_GT_OQ));
-    if (live != was) {
-      _mm_mask_storeu_epi8(flags + t, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
-      lost += __builtin_popcount(static_cast<unsigned>(was & ~live));
-    }
-    const __m512d fr = _mm512_maskz_mul_pd(live, _mm512_mul_pd(k_over_xi, s), y);
-    if (WITH_ENERGY) {
-      const __m512d s_live = _mm512_maskz_mov_pd(live, s);
-      sum_s2 = _mm512_fmadd_pd(s_live, s_live, sum_s2);
-    }
-    _mm512_storeu_pd(ax + t, _mm512_fmadd_pd(fr, dx, _mm512_loadu_pd(ax + t)));
-    _mm512_storeu_pd(ay + t, _mm512_fmadd_pd(fr, dy, _mm512_loadu_pd(ay + t)));
-    _mm512_storeu_pd(az + t, _mm512_fmadd_pd(fr, dz, _mm512_loadu_pd(az + t)));
-    _mm512_storeu_pd(p.fx + b + t, _mm512_fnmadd_pd(fr, dx, _mm512_loadu_pd(p.fx + b + t)));
-    _mm512_storeu_pd(p.fy + b + t, _mm512_fnmadd_pd(fr, dy, _mm512_loadu_pd(p.fy + b + t)));
-    _mm512_storeu_pd(p.fz + b + t, _mm512_fnmadd_pd(fr, dz, _mm512_loadu_pd(p.fz + b + t)));
-  }
-  lost_out += lost;
-  return WITH_ENERGY ? 0.5 * o.stiffness_length * _mm512_reduce_add_pd(sum_s2) : 0.0;
+  const std::pair<int, int> where{r, q};
+  if (std::find(over_limit.begin() + static_cast<long>(row_first_report), over_limit.end(), where) == over_limit.end())
+    over_limit.push_back(where);
 }
 
-// Mixed precision: s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) as in sweep_offset.
 template <bool WITH_ENERGY, bool ALPHA>
-[[gnu::always_inline]] inline __attribute__((target(PDEM_AVX512))) double
-sweep_offset_avx512(int n, const RowOffset &o, const RowPointsMixed &p, int a, int b, std::uint8_t *flags, float *own,
-                    int row_length, int &lost_out)
-{
-  const float ex = o.ref[0], ey = o.ref[1], ez = o.ref[2];
-  const float len_value = std::sqrt(ex * ex + ey * ey + ez * ez);
-  const __m512 ref_x = _mm512_set1_ps(ex), ref_y = _mm512_set1_ps(ey), ref_z = _mm512_set1_ps(ez);
-  const __m512 len = _mm512_set1_ps(len_value), inv = _mm512_set1_ps(1.0f / len_value);
-  const __m512 k_over_xi = _mm512_set1_ps(static_cast<float>(o.stiffness_length * o.inv_ref_length));
-  const __m512 s0 = _mm512_set1_ps(static_cast<float>(o.crit_stretch));
-  const __m512 minus_alpha = _mm512_set1_ps(static_cast<float>(-o.alpha));
-  const __m512 two = _mm512_set1_ps(2.0f), three_halves = _mm512_set1_ps(1.5f), half = _mm512_set1_ps(0.5f);
-  const __m512 r2_floor = _mm512_set1_ps(1e-30f), no_raise = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
-  float *ax = own, *ay = ax + row_length, *az = ay + row_length, *ra = az + row_length;
-  __m512 sum_s2 = _mm512_setzero_ps();
-  int lost = 0;
-  for (int t = 0; t < n; t += 16) {
-    const __mmask16 in_row = n - t >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - t)) - 1);
-    const __m512 hx = _mm512_sub_ps(_mm512_loadu_ps(p.x + b + t), _mm512_loadu_ps(p.x + a + t));
-    const __m512 hy = _mm512_sub_ps(_mm512_loadu_ps(p.y + b + t), _mm512_loadu_ps(p.y + a + t));
-    const __m512 hz = _mm512_sub_ps(_mm512_loadu_ps(p.z + b + t), _mm512_loadu_ps(p.z + a + t));
-    const __m512 dx = _mm512_add_ps(ref_x, hx), dy = _mm512_add_ps(ref_y, hy), dz = _mm512_add_ps(ref_z, hz);
-    const __m512 r2 = _mm512_max_ps(_mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz))), r2_floor);
-    __m512 y = _mm512_rsqrt14_ps(r2);
-    y = _mm512_mul_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(y, y), three_halves));
-    const __m512 rr = _mm512_mul_ps(r2, y);
-    const __m512 grown = _mm512_fmadd_ps(
-        hx, _mm512_fmadd_ps(two, ref_x, hx),
-        _mm512_fmadd_ps(hy, _mm512_fmadd_ps(two, ref_y, hy), _mm512_mul_ps(hz, _mm512_fmadd_ps(two, ref_z, hz))));
-    const __m512 sum = _mm512_add_ps(rr, len);
-    __m512 q = _mm512_rcp14_ps(sum);
-    q = _mm512_mul_ps(q, _mm512_fnmadd_ps(sum, q, two));
-    const __m512 s = _mm512_mul_ps(_mm512_mul_ps(grown, inv), q);
-    const __m128i bytes = _mm_maskz_loadu_epi8(in_row, flags + t);
-    const __mmask16 was = _mm_test_epi8_mask(bytes, bytes);
-    __m512 limit = s0;
-    if (ALPHA) {
-      const __m512 raise = _mm512_mask_mul_ps(no_raise, was, minus_alpha, s);
-      _mm512_storeu_ps(ra + t, _mm512_max_ps(_mm512_loadu_ps(ra + t), raise));
-      _mm512_storeu_ps(p.raise_next + b + t, _mm512_max_ps(_mm512_loadu_ps(p.raise_next + b + t), raise));
-      limit = _mm512_add_ps(s0, _mm512_min_ps(_mm512_loadu_ps(p.raise + a + t), _mm512_loadu_ps(p.raise + b + t)));
-    }
-    const __mmask16 live = was & static_cast<__mmask16>(~_mm512_cmp_ps_mask(s, limit, _CMP_GT_OQ));
-    if (live != was) {
-      _mm_mask_storeu_epi8(flags + t, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
-      lost += __builtin_popcount(static_cast<unsigned>(was & ~live));
-    }
-    const __m512 fr = _mm512_maskz_mul_ps(live, _mm512_mul_ps(k_over_xi, s), y);
-    if (WITH_ENERGY) {
-      const __m512 s_live = _mm512_maskz_mov_ps(live, s);
-      sum_s2 = _mm512_fmadd_ps(s_live, s_live, sum_s2);
-    }
-    _mm512_storeu_ps(ax + t, _mm512_fmadd_ps(fr, dx, _mm512_loadu_ps(ax + t)));
-    _mm512_storeu_ps(ay + t, _mm512_fmadd_ps(fr, dy, _mm512_loadu_ps(ay + t)));
-    _mm512_storeu_ps(az + t, _mm512_fmadd_ps(fr, dz, _mm512_loadu_ps(az + t)));
-    _mm512_storeu_ps(p.fx + b + t, _mm512_fnmadd_ps(fr, dx, _mm512_loadu_ps(p.fx + b + t)));
-    _mm512_storeu_ps(p.fy + b + t, _mm512_fnmadd_ps(fr, dy, _mm512_loadu_ps(p.fy + b + t)));
-    _mm512_storeu_ps(p.fz + b + t, _mm512_fnmadd_ps(fr, dz, _mm512_loadu_ps(p.fz + b + t)));
-  }
-  lost_out += lost;
-  return WITH_ENERGY ? 0.5 * o.stiffness_length * static_cast<double>(_mm512_reduce_add_ps(sum_s2)) : 0.0;
-}
-
-// The offsets of a row inside one function: the per-offset constants stay in registers and no
-// call is made per offset (the benchmark's rows are 55 points long, 57 offsets each).
-template <class Real, bool WITH_ENERGY, bool ALPHA>
-__attribute__((target(PDEM_AVX512))) double sweep_row_avx512(PDEM_ROW_ARGS(Real))
+__attribute__((target(PDEM_AVX512))) double sweep_row_avx512_double(const RowBonds &bonds, int r, const RowPoints &p,
+                                                                     std::uint8_t *flags, OverLimit &over_limit)
 {
   const Row &row = bonds.rows[r];
   const int n = row.length, i0 = row.start;
-  start_row(n, own, ALPHA);
-  double energy = 0.0;
-  for (int q = 0; q < row.noffsets; q++) {
-    const RowOffset &o = bonds.offsets[row.first_offset + q];
-    int lost = 0;
-    energy += sweep_offset_avx512<WITH_ENERGY, ALPHA>(n, o, p, i0, i0 + o.offset,
-                                                       flags + row.first_bond + static_cast<long>(q) * n, own, n, lost);
-    if (lost > 0) over_limit.emplace_back(r, q);
+  const RowOffset *const offsets = bonds.offsets.data() + row.first_offset;
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), three_halves = _mm512_set1_pd(1.5);
+  const __m512d half = _mm512_set1_pd(0.5), r2_floor = _mm512_set1_pd(1e-200);
+  const __m512d no_raise = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  const size_t first_report = over_limit.size();
+  __m512d energy = zero;
+  for (int t = 0; t < n; t += 8) {
+    const __mmask8 in_row = n - t >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - t)) - 1);
+    const int a = i0 + t;
+    const __m512d xi = _mm512_loadu_pd(p.x + a), yi = _mm512_loadu_pd(p.y + a), zi = _mm512_loadu_pd(p.z + a);
+    const __m512d raise_i = ALPHA ? _mm512_loadu_pd(p.raise + a) : zero;
+    __m512d ax = zero, ay = zero, az = zero, ra = no_raise;
+    for (int q = 0; q < row.noffsets; q++) {
+      const RowOffset &o = offsets[q];
+      const int b = a + o.offset;
+      std::uint8_t *const slot = flags + row.first_bond + static_cast<long>(q) * n + t;
+      const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(p.x + b), xi);
+      const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(p.y + b), yi);
+      const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(p.z + b), zi);
+      const __m512d r2 =
+          _mm512_max_pd(_mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz))), r2_floor);
+      const __m512d h = _mm512_mul_pd(half, r2);
+      __m512d y = _mm512_rsqrt14_pd(r2);    // 1/r
+      y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
+      y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
+      const __m512d s = _mm512_fmsub_pd(_mm512_mul_pd(r2, y), _mm512_set1_pd(o.inv_ref_length), one);
+      const __m128i bytes = _mm_maskz_loadu_epi8(in_row, slot);
+      const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(bytes, bytes));
+      __m512d limit = _mm512_set1_pd(o.crit_stretch);
+      if (ALPHA) {
+        const __m512d raise = _mm512_mask_mul_pd(no_raise, was, _mm512_set1_pd(-o.alpha), s);
+        ra = _mm512_max_pd(ra, raise);
+        _mm512_storeu_pd(p.raise_next + b, _mm512_max_pd(_mm512_loadu_pd(p.raise_next + b), raise));
+        limit = _mm512_add_pd(limit, _mm512_min_pd(raise_i, _mm512_loadu_pd(p.raise + b)));
+      }
+      const __mmask8 live = was & static_cast<__mmask8>(~_mm512_cmp_pd_mask(s, limit, _CMP_GT_OQ));
+      if (live != was) {
+        _mm_mask_storeu_epi8(slot, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
+        report_over_limit(over_limit, first_report, r, q);
+      }
+      // (k/xi) s / r per unit of the bond vector, summed for intact bonds (`live`) only.
+      const __m512d fr = _mm512_mul_pd(_mm512_set1_pd(o.stiffness_length * o.inv_ref_length), _mm512_mul_pd(s, y));
+      if (WITH_ENERGY) {
+        const __m512d s_live = _mm512_maskz_mov_pd(live, s);
+        energy = _mm512_fmadd_pd(_mm512_mul_pd(s_live, s_live), _mm512_set1_pd(0.5 * o.stiffness_length), energy);
+      }
+      ax = _mm512_mask3_fmadd_pd(fr, dx, ax, live);
+      ay = _mm512_mask3_fmadd_pd(fr, dy, ay, live);
+      az = _mm512_mask3_fmadd_pd(fr, dz, az, live);
+      _mm512_storeu_pd(p.fx + b, _mm512_mask3_fnmadd_pd(fr, dx, _mm512_loadu_pd(p.fx + b), live));
+      _mm512_storeu_pd(p.fy + b, _mm512_mask3_fnmadd_pd(fr, dy, _mm512_loadu_pd(p.fy + b), live));
+      _mm512_storeu_pd(p.fz + b, _mm512_mask3_fnmadd_pd(fr, dz, _mm512_loadu_pd(p.fz + b), live));
+    }
+    _mm512_storeu_pd(p.fx + a, _mm512_add_pd(_mm512_loadu_pd(p.fx + a), ax));
+    _mm512_storeu_pd(p.fy + a, _mm512_add_pd(_mm512_loadu_pd(p.fy + a), ay));
+    _mm512_storeu_pd(p.fz + a, _mm512_add_pd(_mm512_loadu_pd(p.fz + a), az));
+    if (ALPHA) _mm512_storeu_pd(p.raise_next + a, _mm512_max_pd(_mm512_loadu_pd(p.raise_next + a), ra));
   }
-  finish_row(n, i0, own, p, ALPHA);
-  return energy;
+  return WITH_ENERGY ? _mm512_reduce_add_pd(energy) : 0.0;
+}
+
+// Mixed precision: u in place of x, s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) as in
+// sweep_offset.
+template <bool WITH_ENERGY, bool ALPHA>
+__attribute__((target(PDEM_AVX512))) double sweep_row_avx512_mixed(const RowBonds &bonds, int r,
+                                                                    const RowPointsMixed &p, std::uint8_t *flags,
+                                                                    OverLimit &over_limit)
+{
+  const Row &row = bonds.rows[r];
+  const int n = row.length, i0 = row.start;
+  const RowOffset *const offsets = bonds.offsets.data() + row.first_offset;
+  const __m512 zero = _mm512_setzero_ps(), two = _mm512_set1_ps(2.0f), three_halves = _mm512_set1_ps(1.5f);
+  const __m512 half = _mm512_set1_ps(0.5f), r2_floor = _mm512_set1_ps(1e-30f);
+  const __m512 no_raise = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
+  const size_t first_report = over_limit.size();
+  __m512d energy = _mm512_setzero_pd();    // the sum over offsets in double, as the other loops
+  for (int t = 0; t < n; t += 16) {
+    const __mmask16 in_row = n - t >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - t)) - 1);
+    const int a = i0 + t;
+    const __m512 ui = _mm512_loadu_ps(p.x + a), vi = _mm512_loadu_ps(p.y + a), wi = _mm512_loadu_ps(p.z + a);
+    const __m512 raise_i = ALPHA ? _mm512_loadu_ps(p.raise + a) : zero;
+    __m512 ax = zero, ay = zero, az = zero, ra = no_raise;
+    for (int q = 0; q < row.noffsets; q++) {
+      const RowOffset &o = offsets[q];
+      const int b = a + o.offset;
+      std::uint8_t *const slot = flags + row.first_bond + static_cast<long>(q) * n + t;
+      const __m512 ex = _mm512_set1_ps(o.ref[0]), ey = _mm512_set1_ps(o.ref[1]), ez = _mm512_set1_ps(o.ref[2]);
+      const __m512 hx = _mm512_sub_ps(_mm512_loadu_ps(p.x + b), ui);
+      const __m512 hy = _mm512_sub_ps(_mm512_loadu_ps(p.y + b), vi);
+      const __m512 hz = _mm512_sub_ps(_mm512_loadu_ps(p.z + b), wi);
+      const __m512 dx = _mm512_add_ps(ex, hx), dy = _mm512_add_ps(ey, hy), dz = _mm512_add_ps(ez, hz);
+      const __m512 r2 =
+          _mm512_max_ps(_mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz))), r2_floor);
+      __m512 y = _mm512_rsqrt14_ps(r2);    // 1/r
+      y = _mm512_mul_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(y, y), three_halves));
+      // r^2 - xi^2 = 2 xi.eta + eta.eta, over |xi| (r + |xi|), 1/(r + |xi|) refined once
+      const __m512 grown = _mm512_fmadd_ps(
+          hx, _mm512_fmadd_ps(two, ex, hx),
+          _mm512_fmadd_ps(hy, _mm512_fmadd_ps(two, ey, hy), _mm512_mul_ps(hz, _mm512_fmadd_ps(two, ez, hz))));
+      const __m512 sum = _mm512_add_ps(_mm512_mul_ps(r2, y), _mm512_set1_ps(o.ref_length));
+      __m512 inv_sum = _mm512_rcp14_ps(sum);
+      inv_sum = _mm512_mul_ps(inv_sum, _mm512_fnmadd_ps(sum, inv_sum, two));
+      const __m512 s = _mm512_mul_ps(_mm512_mul_ps(grown, _mm512_set1_ps(1.0f / o.ref_length)), inv_sum);
+      const __m128i bytes = _mm_maskz_loadu_epi8(in_row, slot);
+      const __mmask16 was = _mm_test_epi8_mask(bytes, bytes);
+      __m512 limit = _mm512_set1_ps(static_cast<float>(o.crit_stretch));
+      if (ALPHA) {
+        const __m512 raise = _mm512_mask_mul_ps(no_raise, was, _mm512_set1_ps(static_cast<float>(-o.alpha)), s);
+        ra = _mm512_max_ps(ra, raise);
+        _mm512_storeu_ps(p.raise_next + b, _mm512_max_ps(_mm512_loadu_ps(p.raise_next + b), raise));
+        limit = _mm512_add_ps(limit, _mm512_min_ps(raise_i, _mm512_loadu_ps(p.raise + b)));
+      }
+      const __mmask16 live = was & static_cast<__mmask16>(~_mm512_cmp_ps_mask(s, limit, _CMP_GT_OQ));
+      if (live != was) {
+        _mm_mask_storeu_epi8(slot, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
+        report_over_limit(over_limit, first_report, r, q);
+      }
+      const __m512 fr = _mm512_mul_ps(_mm512_set1_ps(static_cast<float>(o.stiffness_length * o.inv_ref_length)),
+                                      _mm512_mul_ps(s, y));
+      if (WITH_ENERGY) {
+        const __m512 s_live = _mm512_maskz_mov_ps(live, s), s2 = _mm512_mul_ps(s_live, s_live);
+        const __m512d k = _mm512_set1_pd(0.5 * o.stiffness_length);
+        energy = _mm512_fmadd_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(s2)), k, energy);
+        energy = _mm512_fmadd_pd(_mm512_cvtps_pd(_mm512_extractf32x8_ps(s2, 1)), k, energy);
+      }
+      ax = _mm512_mask3_fmadd_ps(fr, dx, ax, live);
+      ay = _mm512_mask3_fmadd_ps(fr, dy, ay, live);
+      az = _mm512_mask3_fmadd_ps(fr, dz, az, live);
+      _mm512_storeu_ps(p.fx + b, _mm512_mask3_fnmadd_ps(fr, dx, _mm512_loadu_ps(p.fx + b), live));
+      _mm512_storeu_ps(p.fy + b, _mm512_mask3_fnmadd_ps(fr, dy, _mm512_loadu_ps(p.fy + b), live));
+      _mm512_storeu_ps(p.fz + b, _mm512_mask3_fnmadd_ps(fr, dz, _mm512_loadu_ps(p.fz + b), live));
+    }
+    _mm512_storeu_ps(p.fx + a, _mm512_add_ps(_mm512_loadu_ps(p.fx + a), ax));
+    _mm512_storeu_ps(p.fy + a, _mm512_add_ps(_mm512_loadu_ps(p.fy + a), ay));
+    _mm512_storeu_ps(p.fz + a, _mm512_add_ps(_mm512_loadu_ps(p.fz + a), az));
+    if (ALPHA) _mm512_storeu_ps(p.raise_next + a, _mm512_max_ps(_mm512_loadu_ps(p.raise_next + a), ra));
+  }
+  return WITH_ENERGY ? _mm512_reduce_add_pd(energy) : 0.0;
+}
+
+// The row sweep signature of the other instruction sets (the AVX-512 loops keep no sums in `own`).
+template <class Real, bool WITH_ENERGY, bool ALPHA> double sweep_row_avx512(PDEM_ROW_ARGS(Real))
+{
+  if constexpr (std::is_same_v<Real, double>)
+    return sweep_row_avx512_double<WITH_ENERGY, ALPHA>(bonds, r, p, flags, over_limit);
+  else
+    return sweep_row_avx512_mixed<WITH_ENERGY, ALPHA>(bonds, r, p, flags, over_limit);
 }
 #undef PDEM_AVX512
 

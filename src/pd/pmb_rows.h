@@ -11,6 +11,7 @@
 #ifndef PDEM_PD_PMB_ROWS_H
 #define PDEM_PD_PMB_ROWS_H
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +24,12 @@ struct RowOffset {
   double crit_stretch;         // s0: the bond breaks when s > s0 + the raise (the test of the general loop)
   double alpha;                // compression raise of the critical stretch (0: none)
   float ref[3] = {0, 0, 0};    // mixed precision: the reference bond X_partner - X_point, the same along the row
+  float ref_length = 0;        // mixed precision: |ref| (single precision)
+  void set_reference(const double bond[3])
+  {
+    for (int d = 0; d < 3; d++) ref[d] = static_cast<float>(bond[d]);
+    ref_length = std::sqrt(ref[0] * ref[0] + ref[1] * ref[1] + ref[2] * ref[2]);
+  }
 };
 
 struct Row {
@@ -45,9 +52,9 @@ struct RowBonds {
   void clear_slot(long k) { intact[k] = 0; }
 };
 
-// Every per-point array below must extend row_padding elements past the last point (any values,
-// finite): the AVX-512 loop works on whole vectors and reads, and writes back unchanged, the
-// elements past a row's end.
+// Every per-point array below must extend row_padding elements past the last point (any values):
+// the AVX-512 loop works on whole vectors and reads, and writes back unchanged, the elements past
+// a row's end.
 constexpr int row_padding = 16;
 
 // Per-point arrays in row numbering.

@@ -59,7 +59,12 @@ Scene lattice_scene(int L, int M, int N, double alpha, unsigned seed)
           scene.x[d][p] = scene.ref[d][p] + 1.5 * s0 * h * unit(rng);
         }
       }
-  scene.raise.assign(scene.size, 0.0);
+  // Past the partners of the holes, the padding that only the AVX-512 loop reads (past a row's
+  // end): values that must not reach a sum, as a caller's arrays may hold there (its next block:
+  // raises of points without bonds are inf).
+  for (int p = scene.size - row_padding; p < scene.size; p++)
+    for (int d = 0; d < 3; d++) scene.x[d][p] = std::numeric_limits<double>::quiet_NaN();
+  scene.raise.assign(scene.size, HUGE_VAL);
   for (int p = 0; p < scene.points; p++) scene.raise[p] = 0.3 * s0 * unit(rng);
   RowBonds &bonds = scene.bonds;
   bonds.any_alpha = alpha > 0.0;
@@ -73,8 +78,8 @@ Scene lattice_scene(int L, int M, int N, double alpha, unsigned seed)
         const double xi = h * std::sqrt(double(o.a * o.a + o.b * o.b + o.c * o.c));
         // k = c beta V V xi: any positive constants, different per offset.
         RowOffset offset{o.d, 2.0e3 * xi * (1.0 + 0.1 * (o.d % 7)), 1.0 / xi, s0, alpha};
-        offset.ref[0] = static_cast<float>(o.a * h), offset.ref[1] = static_cast<float>(o.b * h);
-        offset.ref[2] = static_cast<float>(o.c * h);
+        const double bond[3] = {o.a * h, o.b * h, o.c * h};
+        offset.set_reference(bond);
         bonds.offsets.push_back(offset);
         for (int i = 0; i < L; i++) {
           const bool inside = i + o.a >= 0 && i + o.a < L && j + o.b >= 0 && j + o.b < M && k + o.c >= 0 && k + o.c < N;
