@@ -16,8 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <type_traits>
@@ -269,6 +270,13 @@ void PairPMB::init_style()
     error->all(FLERR, "pair_style pdem/pmb: keyword precision mixed needs reference positions x0: use "
                       "'atom_style peri' or 'atom_style hybrid sphere peri'");
 
+  RowIsa asked = RowIsa::portable;
+  if (const char *name = std::getenv("PDEM_ROWS_ISA"))
+    if (!row_isa_named(name, asked) && comm->me == 0)
+      error->warning(FLERR, "pair_style pdem/pmb: environment variable PDEM_ROWS_ISA={} is not portable, avx2 or "
+                            "avx512; ignored (row loop {})",
+                     name, row_isa_name(best_row_isa()));
+
   any_plastic = false;
   any_alpha = false;
   max_crit_stretch = 0.0;
@@ -451,8 +459,9 @@ void PairPMB::build_families()
   MPI_Allreduce(&bytes_local, &bytes, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0)
     utils::logmesg(lmp, "pair pdem/pmb: built {} bonds ({} per point at most), horizon {:.6g}; bond memory "
-                        "{:.1f} MiB = {:.1f} bytes per bond\n",
-                   nb / 2, width, horizon, bytes / 1048576.0, nb > 0 ? bytes / (0.5 * nb) : 0.0);
+                        "{:.1f} MiB = {:.1f} bytes per bond{}\n",
+                   nb / 2, width, horizon, bytes / 1048576.0, nb > 0 ? bytes / (0.5 * nb) : 0.0,
+                   lattice_rows ? fmt::format("; lattice-row loop {}", row_isa_name(best_row_isa())) : "");
 }
 
 // Flat list of the intact bonds, grouped by local atom i. A bond between two local points is
@@ -904,12 +913,15 @@ double PairPMB::eval_rows(bool with_energy, double *virial)
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
       if (row_bonds.slot_intact(flag)) continue;
       // The listed bond: under the lower local index of its two ends; broken now unless it was
-      // before. A hole has no intact local bond (it would be in the row), so none is found.
+      // before. A hole may stand for an intact bond that is not in the row (precision mixed: its
+      // x0 step is not its reference bond): the list evaluates that one, so it is left alone.
       const int a = row.start + t, c = a + o.offset;
       const int i = std::min(row_point[a], row_point[c]), j = std::max(row_point[a], row_point[c]);
       for (int b = first_bond[i]; b < first_bond[i + 1]; b++)
         if (bond_list[b].j == j) {
-          if (bond_list[b].stiffness_length != 0.0) break_bond(i, bond_list[b]);
+          const bool in_rest = std::binary_search(rest_bonds.begin() + rest_first[i],
+                                                  rest_bonds.begin() + rest_first[i + 1], b);
+          if (bond_list[b].stiffness_length != 0.0 && !in_rest) break_bond(i, bond_list[b]);
           break;
         }
     }

@@ -10,10 +10,6 @@
 #if defined(__GNUC__) && defined(__x86_64__)
 #define PDEM_ROWS_X86 1
 #include <immintrin.h>
-// GCC 12's AVX-512 intrinsics start some vectors as self-initialised "undefined" values and warn
-// about them where they are inlined.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 namespace PDEM {
@@ -185,11 +181,19 @@ __attribute__((target("avx2,fma"))) double sweep_row_avx2(PDEM_ROW_ARGS(Real))
 // - one vector of the row's points at a time through all the row's offsets: their positions and
 //   raises, and their force and raise sums, stay in registers, so that a bond costs the loads and
 //   stores of its partners' values only (0.8 ms of the 5.9 that an offset-by-offset order took);
-// - whole vectors also past a row's end (row_padding): their flags are read as 0, and the sums
-//   take only intact bonds' lanes (merge-masked FMA, so that any values there, inf or NaN
-//   included, are written back unchanged; masked stores kept the next offset's loads of the same
-//   values from forwarding).
+// - whole vectors also past a row's end (row_padding): their flags are read as 0, and the force
+//   sums take only intact bonds' lanes (merge-masked FMA), so that forces there, whatever the
+//   values read there (inf or NaN included), are written back unchanged, and raises there can
+//   only grow by -inf (masked stores kept the next offset's loads of the same values from
+//   forwarding). r^2 below its floor is the floor, NaN stays NaN (max takes its second operand).
 #define PDEM_AVX512 "avx512f,avx512dq,avx512bw,avx512vl,avx2,fma"
+// GCC 12's AVX-512 intrinsics start some vectors as self-initialised "undefined" values and warn
+// about them where they are inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 // (row, offset) q broke a bond: reported once per row (breaks are rare, the search short).
 inline void report_over_limit(OverLimit &over_limit, size_t row_first_report, int r, int q)
@@ -225,7 +229,7 @@ __attribute__((target(PDEM_AVX512))) double sweep_row_avx512_double(const RowBon
       const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(p.y + b), yi);
       const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(p.z + b), zi);
       const __m512d r2 =
-          _mm512_max_pd(_mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz))), r2_floor);
+          _mm512_max_pd(r2_floor, _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz))));
       const __m512d h = _mm512_mul_pd(half, r2);
       __m512d y = _mm512_rsqrt14_pd(r2);    // 1/r
       y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
@@ -297,7 +301,7 @@ __attribute__((target(PDEM_AVX512))) double sweep_row_avx512_mixed(const RowBond
       const __m512 hz = _mm512_sub_ps(_mm512_loadu_ps(p.z + b), wi);
       const __m512 dx = _mm512_add_ps(ex, hx), dy = _mm512_add_ps(ey, hy), dz = _mm512_add_ps(ez, hz);
       const __m512 r2 =
-          _mm512_max_ps(_mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz))), r2_floor);
+          _mm512_max_ps(r2_floor, _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz))));
       __m512 y = _mm512_rsqrt14_ps(r2);    // 1/r
       y = _mm512_mul_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(y, y), three_halves));
       // r^2 - xi^2 = 2 xi.eta + eta.eta, over |xi| (r + |xi|), 1/(r + |xi|) refined once
@@ -353,6 +357,7 @@ template <class Real, bool WITH_ENERGY, bool ALPHA> double sweep_row_avx512(PDEM
   else
     return sweep_row_avx512_mixed<WITH_ENERGY, ALPHA>(bonds, r, p, flags, over_limit);
 }
+#pragma GCC diagnostic pop
 #undef PDEM_AVX512
 
 bool cpu_has(RowIsa isa)
@@ -409,13 +414,21 @@ const char *row_isa_name(RowIsa isa)
   return isa == RowIsa::avx512 ? "avx512" : isa == RowIsa::avx2 ? "avx2" : "portable";
 }
 
+bool row_isa_named(const char *name, RowIsa &isa)
+{
+  for (RowIsa candidate : {RowIsa::portable, RowIsa::avx2, RowIsa::avx512})
+    if (std::strcmp(name, row_isa_name(candidate)) == 0) {
+      isa = candidate;
+      return true;
+    }
+  return false;
+}
+
 RowIsa best_row_isa()
 {
   static const RowIsa best = [] {
     RowIsa cap = RowIsa::avx512;
-    if (const char *asked = std::getenv("PDEM_ROWS_ISA"))
-      for (RowIsa isa : {RowIsa::portable, RowIsa::avx2, RowIsa::avx512})
-        if (std::strcmp(asked, row_isa_name(isa)) == 0) cap = isa;
+    if (const char *asked = std::getenv("PDEM_ROWS_ISA")) row_isa_named(asked, cap);    // else ignored (pair_style warns)
     for (RowIsa isa : {RowIsa::avx512, RowIsa::avx2})
       if (isa <= cap && cpu_has(isa)) return isa;
     return RowIsa::portable;

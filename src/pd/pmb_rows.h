@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace PDEM {
@@ -56,6 +57,7 @@ struct RowBonds {
 // the AVX-512 loop works on whole vectors and reads, and writes back unchanged, the elements past
 // a row's end.
 constexpr int row_padding = 16;
+static_assert(row_padding >= 15, "the AVX-512 loop reads up to 15 floats past a row's last point");
 
 // Per-point arrays in row numbering.
 struct RowPoints {
@@ -89,6 +91,7 @@ enum class RowIsa { portable, avx2, avx512 };
 RowIsa best_row_isa();                   // what the CPU has, capped by PDEM_ROWS_ISA
 bool row_isa_available(RowIsa isa);      // the CPU has it (and this build has its loop)
 const char *row_isa_name(RowIsa isa);
+bool row_isa_named(const char *name, RowIsa &isa);    // isa from its name; false (isa kept) if none
 
 // Forces of every intact row bond: adds to p.fx, p.fy, p.fz (both ends) and returns the sum of
 // 1/2 k s^2 over them (0 unless with_energy). A bond stretched past s0 + min(raise_i, raise_j)

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <set>
@@ -259,10 +260,21 @@ TEST(PmbRows, EveryInstructionSetInMixedPrecisionFollowsTheScalarLoop)
   }
 }
 
-// The best instruction set is one the CPU has; the portable loop is always there.
+// The best instruction set is one the CPU has; the portable loop is always there. Names map to
+// instruction sets both ways (PDEM_ROWS_ISA).
 TEST(PmbRows, TheChosenInstructionSetIsAvailable)
 {
   EXPECT_TRUE(row_isa_available(RowIsa::portable));
   EXPECT_TRUE(row_isa_available(best_row_isa()));
+  for (RowIsa isa : {RowIsa::portable, RowIsa::avx2, RowIsa::avx512}) {
+    RowIsa named = RowIsa::portable;
+    EXPECT_TRUE(row_isa_named(row_isa_name(isa), named));
+    EXPECT_EQ(named, isa);
+    // The tests above cover only the loops this CPU has: say which they left out.
+    if (!row_isa_available(isa)) std::printf("not tested on this CPU: the %s row loop\n", row_isa_name(isa));
+  }
+  RowIsa kept = RowIsa::avx2;
+  EXPECT_FALSE(row_isa_named("AVX512", kept));
+  EXPECT_EQ(kept, RowIsa::avx2);
   std::printf("row loop on this CPU: %s\n", row_isa_name(best_row_isa()));
 }

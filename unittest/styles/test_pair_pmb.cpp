@@ -613,6 +613,49 @@ TEST(PairPMB, MixedPrecisionWithoutMatchingReferencePositionsKeepsTheList)
   expect_same(mixed, list, 0.0, "mixed without rows against the list", false);
 }
 
+// Mixed precision where x0 matches the families except at a few points: the points of one lattice
+// plane through the punch's edge (x = 6, z >= 5: 35 points) are moved by up to 1e-6 m before the
+// first run, so their bonds cannot join a row and stay in the list; the rows keep holes in their
+// slots. When another bond of such a row and offset breaks, the row loop reports that offset, and
+// only the bonds whose row flags went from 1 to 0 may be broken, not the list's bonds behind the
+// holes. The breaking run must then follow the double one as MixedPrecisionFollowsTheDoubleRun
+// does (the same tolerances; there all bonds are in rows). Breaking the list's bonds behind the
+// holes as well gave 105 of the 1,357 damaged points another damage on 1 rank.
+TEST(PairPMB, MixedPrecisionBreaksOnlyRowBondsWhenSomeBondsStayInTheList)
+{
+  auto nudged = [](const std::string &precision, double &pe, double &rows_mixed) {
+    LammpsSession lmp;
+    const Snapshot snap = run_and_snapshot(
+        lmp, punched_block("newton on", "", "s s s", "precision " + precision) +
+                 "region plane block 5.9 6.1 INF INF 4.9 INF\ngroup plane region plane\n"
+                 "displace_atoms plane random 1e-6 1e-6 1e-6 5 units box\n",
+        "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[1] c_rows[2]\nrun 300");
+    pe = lmp.thermo("pe");
+    rows_mixed = lmp.global_compute("rows", 1);
+    return snap;
+  };
+  double pe_mixed = 0.0, pe_double = 0.0, rows_mixed = 0.0, rows_double = 0.0;
+  const Snapshot mixed = nudged("mixed", pe_mixed, rows_mixed);
+  const Snapshot dbl = nudged("double", pe_double, rows_double);
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  // Measured: 51,896 on 1 rank (73,703 without the moved plane), 20,248 on 2.
+  EXPECT_GT(rows_mixed, np == 1 ? 45000.0 : 15000.0) << "bonds in single-precision rows";
+  double worst = 0.0;
+  for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
+  int damaged = 0, differ = 0;
+  for (size_t k = 0; k < mixed.damage.size(); k++) {
+    damaged += dbl.damage[k] > 0.0;
+    differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
+  }
+  std::printf("largest position difference %.3g m, %d of %d damaged points differ, %.0f bonds in mixed rows\n", worst,
+              differ, damaged, rows_mixed);
+  EXPECT_GT(damaged, 0) << "the scene must break bonds";
+  EXPECT_LE(worst, 3e-8) << "largest position difference";
+  EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
+  EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+}
+
 // Mixed precision through periodic wraps and re-listings. An elastic block (s0 2e-2: nothing
 // breaks, so the rows survive every re-listing) slides through its periodic x boundary at 250 m/s
 // (0.75 mm = 1.5 spacings in the run) while punched; points wrap and the list and rows are compiled
@@ -900,7 +943,9 @@ TEST(PairPMB, BadInputGivesClearErrors)
 // W_ab = -sum_bonds c s V^2 d_a d_b / |d|. Periodic, 6 x 6 x 6 points: the general list (f.r over
 // local atoms plus ghost-bond corrections). Shrink-wrapped, 12 x 8 x 8: most bonds in lattice
 // rows, whose virial is sum x_i f_i over row points, and the rest (and on 2 ranks those to
-// ghosts, halved) per bond.
+// ghosts, halved) per bond; and the same with the rows in single precision, whose forces are
+// good to ~1e-7 of the bond forces: the f.r form multiplies that by |x| / |xi| (~10 here) and
+// sums 1,053 points, so its tolerance is 1e-5 of the virial (measured: a few 1e-6).
 TEST(PairPMB, VirialMatchesBruteForceSum)
 {
   const double dx = 0.001, delta = 2.0001 * dx;
@@ -908,14 +953,18 @@ TEST(PairPMB, VirialMatchesBruteForceSum)
   struct Case {
     const char *boundary;
     int nx, ny, nz;
+    const char *style_extra;
+    double tolerance;
   };
-  for (const Case &scene_case : {Case{"p p p", 6, 6, 6}, Case{"s s s", 12, 8, 8}}) {
-    SCOPED_TRACE(std::string("boundary ") + scene_case.boundary);
+  for (const Case &scene_case : {Case{"p p p", 6, 6, 6, "", 1e-9}, Case{"s s s", 12, 8, 8, "", 1e-9},
+                                 Case{"s s s", 12, 8, 8, "precision mixed", 1e-5}}) {
+    SCOPED_TRACE(std::string("boundary ") + scene_case.boundary + " " + scene_case.style_extra);
+    const double tol = scene_case.tolerance;
     const bool periodic = scene_case.boundary[0] == 'p';    // the box (6 dx) exceeds twice the horizon
     const double Lx = scene_case.nx * dx, Ly = scene_case.ny * dx, Lz = scene_case.nz * dx;
     auto scene = [&](LammpsSession &lmp, const std::string &computes) {
       lmp.run(block(dx, scene_case.nx, scene_case.ny, scene_case.nz,
-                    fmt::format("pdem/pmb {} partial_volume no", delta),
+                    fmt::format("pdem/pmb {} partial_volume no {}", delta, scene_case.style_extra),
                     fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho), scene_case.boundary));
       lmp.run("run 0\ndisplace_atoms all random 2e-5 2e-5 2e-5 99 units box\ncompute rows all pair pdem/pmb\n" +
               computes + "\nthermo_style custom step pe c_p c_rows[1]\nrun 0");
@@ -931,6 +980,7 @@ TEST(PairPMB, VirialMatchesBruteForceSum)
       MPI_Comm_size(MPI_COMM_WORLD, &np);
       if (periodic) EXPECT_EQ(lmp.global_compute("rows", 0), 0.0) << "bonds in rows";
       else EXPECT_GT(lmp.global_compute("rows", 0), np == 1 ? 10000.0 : 3000.0) << "bonds in rows";
+      if (*scene_case.style_extra) EXPECT_EQ(lmp.global_compute("rows", 1), lmp.global_compute("rows", 0));
     }
     // Brute force from the positions, with the reference lattice giving the families.
     const int N = static_cast<int>(x.size() / 3);
@@ -966,7 +1016,7 @@ TEST(PairPMB, VirialMatchesBruteForceSum)
       EXPECT_NEAR(-per_atom.global_compute("ssum", k), W[k], 1e-9 * scale) << "stress/atom sum " << k;
     const double box_volume = periodic ? volume : -per_atom.global_compute("ssum", 0) / per_atom.global_compute("p", 0);
     for (int k = 0; k < 6; k++) {
-      EXPECT_NEAR(p_global[k] * box_volume, W[k], 1e-9 * scale) << "global tally, component " << k;
+      EXPECT_NEAR(p_global[k] * box_volume, W[k], tol * scale) << "global tally, component " << k;
       EXPECT_NEAR(per_atom.global_compute("p", k) * box_volume, W[k], 1e-9 * scale) << "per-atom tally, component " << k;
     }
   }
