@@ -548,6 +548,31 @@ TEST(PairPMB, LatticeRowsGiveTheListsRun)
   }
 }
 
+namespace {
+
+// A precision-mixed breaking run of the punched block against the same run in double, with the
+// tolerances MixedPrecisionFollowsTheDoubleRun states: positions to 3e-8 m, at most 1% of the
+// damaged points with another damage, energy to 1e-5.
+void expect_mixed_follows_double(const Snapshot &mixed, const Snapshot &dbl, double pe_mixed, double pe_double,
+                                 const std::string &what)
+{
+  double worst = 0.0;
+  for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
+  int damaged = 0, differ = 0;
+  for (size_t k = 0; k < mixed.damage.size(); k++) {
+    damaged += dbl.damage[k] > 0.0;
+    differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
+  }
+  std::printf("%s: largest position difference %.3g m, %d of %d damaged points differ, pe %.3g relative\n",
+              what.c_str(), worst, differ, damaged, (pe_mixed - pe_double) / pe_double);
+  EXPECT_GT(damaged, 0) << "the scene must break bonds";
+  EXPECT_LE(worst, 3e-8) << "largest position difference";
+  EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
+  EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+}
+
+}    // namespace
+
 // `precision mixed` evaluates the row bonds in single precision on displacements from x0. The
 // punched block's breaking run must follow the double run: forces differ by ~1e-7 of themselves
 // (single-precision rounding of the stretch, relative to the deformation), so positions, whose
@@ -555,7 +580,7 @@ TEST(PairPMB, LatticeRowsGiveTheListsRun)
 // ~1e-7 of its limit may break a step earlier or later, so a few points' damage may differ and
 // positions near them by more: a bond force at s0 (c s0 V^2 = 0.13 N) missing for one step (1e-8 s)
 // moves a point (2.75e-7 kg) by f dt t / m ~ 5e-9 m over the rest of the run (t ~ 1 us; measured
-// 2.4e-9 m without alpha, 2.5e-12 m with it). Tolerances: 3e-8 m (6e-5 of the spacing: a few breaks
+// 2.4e-9 m without alpha, 2.5e-12 m with it, with the AVX2 loop; 2.0e-12 and 2.9e-12 with the AVX-512 one). Tolerances: 3e-8 m (6e-5 of the spacing: a few breaks
 // a step off; a force error of 5e-4 of itself would move the punched points by more), at most 1% of
 // the damaged points with another damage, energy to 1e-5. c_rows[2] counts the bonds in
 // single-precision rows.
@@ -571,19 +596,7 @@ TEST(PairPMB, MixedPrecisionFollowsTheDoubleRun)
     const Snapshot dbl = punched(coeff, "double", pe_double, rows_double);
     EXPECT_GT(rows_mixed, 40000.0) << "bonds in single-precision rows";
     EXPECT_EQ(rows_double, 0.0) << "bonds in single-precision rows with precision double";
-    double worst = 0.0;
-    for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
-    int damaged = 0, differ = 0;
-    for (size_t k = 0; k < mixed.damage.size(); k++) {
-      damaged += dbl.damage[k] > 0.0;
-      differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
-    }
-    std::printf("%s: largest position difference %.3g m, %d of %d damaged points differ, pe %.3g relative\n",
-                coeff.c_str(), worst, differ, damaged, (pe_mixed - pe_double) / pe_double);
-    EXPECT_GT(damaged, 0) << "the scene must break bonds";
-    EXPECT_LE(worst, 3e-8) << "largest position difference";
-    EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
-    EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+    expect_mixed_follows_double(mixed, dbl, pe_mixed, pe_double, "coefficients '" + coeff + "'");
   }
 }
 
@@ -641,19 +654,7 @@ TEST(PairPMB, MixedPrecisionBreaksOnlyRowBondsWhenSomeBondsStayInTheList)
   MPI_Comm_size(MPI_COMM_WORLD, &np);
   // Measured: 51,896 on 1 rank (73,703 without the moved plane), 20,248 on 2.
   EXPECT_GT(rows_mixed, np == 1 ? 45000.0 : 15000.0) << "bonds in single-precision rows";
-  double worst = 0.0;
-  for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
-  int damaged = 0, differ = 0;
-  for (size_t k = 0; k < mixed.damage.size(); k++) {
-    damaged += dbl.damage[k] > 0.0;
-    differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
-  }
-  std::printf("largest position difference %.3g m, %d of %d damaged points differ, %.0f bonds in mixed rows\n", worst,
-              differ, damaged, rows_mixed);
-  EXPECT_GT(damaged, 0) << "the scene must break bonds";
-  EXPECT_LE(worst, 3e-8) << "largest position difference";
-  EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
-  EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+  expect_mixed_follows_double(mixed, dbl, pe_mixed, pe_double, "a plane moved off x0");
 }
 
 // Mixed precision through periodic wraps and re-listings. An elastic block (s0 2e-2: nothing
@@ -743,19 +744,7 @@ TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
   const std::string log_mixed = scratch_path("far_mixed.log"), log_apart = scratch_path("far_apart.log");
   const Snapshot mixed = moved("all", "mixed", pe_mixed, log_mixed);
   const Snapshot dbl = moved("all", "double", pe_double, scratch_path("far_double.log"));
-  double worst = 0.0;
-  int damaged = 0, differ = 0;
-  for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
-  for (size_t k = 0; k < mixed.damage.size(); k++) {
-    damaged += dbl.damage[k] > 0.0;
-    differ += std::fabs(mixed.damage[k] - dbl.damage[k]) > 1e-12;
-  }
-  std::printf("moved 1 m: largest position difference %.3g m, %d of %d damaged points differ\n", worst, differ,
-              damaged);
-  EXPECT_GT(damaged, 0) << "the scene must break bonds";
-  EXPECT_LE(worst, 3e-8) << "largest position difference";
-  EXPECT_LE(differ, damaged / 100) << "points whose damage differs";
-  EXPECT_NEAR(pe_mixed, pe_double, 1e-5 * std::fabs(pe_double));
+  expect_mixed_follows_double(mixed, dbl, pe_mixed, pe_double, "moved 1 m");
   if (root) EXPECT_EQ(warnings(log_mixed), 0u) << "one body moved as a whole needs no warning";
   double pe_apart = 0.0;
   moved("half", "mixed", pe_apart, log_apart);
