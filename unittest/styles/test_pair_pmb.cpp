@@ -580,10 +580,10 @@ void expect_mixed_follows_double(const Snapshot &mixed, const Snapshot &dbl, dou
 // ~1e-7 of its limit may break a step earlier or later, so a few points' damage may differ and
 // positions near them by more: a bond force at s0 (c s0 V^2 = 0.13 N) missing for one step (1e-8 s)
 // moves a point (2.75e-7 kg) by f dt t / m ~ 5e-9 m over the rest of the run (t ~ 1 us; measured
-// 2.4e-9 m without alpha, 2.5e-12 m with it, with the AVX2 loop; 2.0e-12 and 2.9e-12 with the AVX-512 one). Tolerances: 3e-8 m (6e-5 of the spacing: a few breaks
-// a step off; a force error of 5e-4 of itself would move the punched points by more), at most 1% of
-// the damaged points with another damage, energy to 1e-5. c_rows[2] counts the bonds in
-// single-precision rows.
+// with the AVX2 loop 2.4e-9 m without alpha, 2.5e-12 m with it; with the AVX-512 loop 2.0e-12 and
+// 2.9e-12 m). Tolerances: 3e-8 m (6e-5 of the spacing: a few breaks a step off; a force error of
+// 5e-4 of itself would move the punched points by more), at most 1% of the damaged points with
+// another damage, energy to 1e-5. c_rows[2] counts the bonds in single-precision rows.
 TEST(PairPMB, MixedPrecisionFollowsTheDoubleRun)
 {
   auto punched = [](const std::string &coeff, const std::string &precision, double &pe, double &row_bonds) {
