@@ -203,159 +203,158 @@ inline void report_over_limit(OverLimit &over_limit, size_t row_first_report, in
     over_limit.push_back(where);
 }
 
-template <bool WITH_ENERGY, bool ALPHA>
-__attribute__((target(PDEM_AVX512))) double sweep_row_avx512_double(const RowBonds &bonds, int r, const RowPoints &p,
-                                                                     std::uint8_t *flags, OverLimit &over_limit)
+// The AVX-512 operations the loop below needs, for double (8 lanes) and float (16 lanes).
+#define PDEM_V512 __attribute__((target(PDEM_AVX512), always_inline)) static inline
+template <class Real> struct V512;
+template <> struct V512<double> {
+  using Vec = __m512d;
+  using Mask = __mmask8;
+  static constexpr int width = 8;
+  PDEM_V512 Vec set1(double v) { return _mm512_set1_pd(v); }
+  PDEM_V512 Vec load(const double *at) { return _mm512_loadu_pd(at); }
+  PDEM_V512 void store(double *at, Vec v) { _mm512_storeu_pd(at, v); }
+  PDEM_V512 Vec add(Vec a, Vec b) { return _mm512_add_pd(a, b); }
+  PDEM_V512 Vec sub(Vec a, Vec b) { return _mm512_sub_pd(a, b); }
+  PDEM_V512 Vec mul(Vec a, Vec b) { return _mm512_mul_pd(a, b); }
+  PDEM_V512 Vec fmadd(Vec a, Vec b, Vec c) { return _mm512_fmadd_pd(a, b, c); }
+  PDEM_V512 Vec fnmadd(Vec a, Vec b, Vec c) { return _mm512_fnmadd_pd(a, b, c); }
+  PDEM_V512 Vec fmsub(Vec a, Vec b, Vec c) { return _mm512_fmsub_pd(a, b, c); }
+  PDEM_V512 Vec max(Vec a, Vec b) { return _mm512_max_pd(a, b); }    // b where either is NaN
+  PDEM_V512 Vec min(Vec a, Vec b) { return _mm512_min_pd(a, b); }
+  PDEM_V512 Mask greater(Vec a, Vec b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+  PDEM_V512 Vec mask_mul(Vec otherwise, Mask m, Vec a, Vec b) { return _mm512_mask_mul_pd(otherwise, m, a, b); }
+  PDEM_V512 Vec zero_unless(Mask m, Vec a) { return _mm512_maskz_mov_pd(m, a); }
+  // c + a b, c - a b in the lanes of m; c elsewhere.
+  PDEM_V512 Vec fmadd_in(Mask m, Vec a, Vec b, Vec c) { return _mm512_mask3_fmadd_pd(a, b, c, m); }
+  PDEM_V512 Vec fnmadd_in(Mask m, Vec a, Vec b, Vec c) { return _mm512_mask3_fnmadd_pd(a, b, c, m); }
+  // 1/sqrt(r2): the 14-bit estimate and two Newton steps.
+  PDEM_V512 Vec inv_sqrt(Vec r2)
+  {
+    const Vec h = mul(set1(0.5), r2);
+    Vec y = _mm512_rsqrt14_pd(r2);
+    y = mul(y, fnmadd(h, mul(y, y), set1(1.5)));
+    return mul(y, fnmadd(h, mul(y, y), set1(1.5)));
+  }
+  PDEM_V512 __m512d add_to(__m512d sum, Vec v, double k) { return _mm512_fmadd_pd(v, _mm512_set1_pd(k), sum); }
+};
+template <> struct V512<float> {
+  using Vec = __m512;
+  using Mask = __mmask16;
+  static constexpr int width = 16;
+  PDEM_V512 Vec set1(float v) { return _mm512_set1_ps(v); }
+  PDEM_V512 Vec load(const float *at) { return _mm512_loadu_ps(at); }
+  PDEM_V512 void store(float *at, Vec v) { _mm512_storeu_ps(at, v); }
+  PDEM_V512 Vec add(Vec a, Vec b) { return _mm512_add_ps(a, b); }
+  PDEM_V512 Vec sub(Vec a, Vec b) { return _mm512_sub_ps(a, b); }
+  PDEM_V512 Vec mul(Vec a, Vec b) { return _mm512_mul_ps(a, b); }
+  PDEM_V512 Vec fmadd(Vec a, Vec b, Vec c) { return _mm512_fmadd_ps(a, b, c); }
+  PDEM_V512 Vec fnmadd(Vec a, Vec b, Vec c) { return _mm512_fnmadd_ps(a, b, c); }
+  PDEM_V512 Vec max(Vec a, Vec b) { return _mm512_max_ps(a, b); }
+  PDEM_V512 Vec min(Vec a, Vec b) { return _mm512_min_ps(a, b); }
+  PDEM_V512 Mask greater(Vec a, Vec b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
+  PDEM_V512 Vec mask_mul(Vec otherwise, Mask m, Vec a, Vec b) { return _mm512_mask_mul_ps(otherwise, m, a, b); }
+  PDEM_V512 Vec zero_unless(Mask m, Vec a) { return _mm512_maskz_mov_ps(m, a); }
+  PDEM_V512 Vec fmadd_in(Mask m, Vec a, Vec b, Vec c) { return _mm512_mask3_fmadd_ps(a, b, c, m); }
+  PDEM_V512 Vec fnmadd_in(Mask m, Vec a, Vec b, Vec c) { return _mm512_mask3_fnmadd_ps(a, b, c, m); }
+  // One Newton step: 14 bits to about float's 24.
+  PDEM_V512 Vec inv_sqrt(Vec r2)
+  {
+    const Vec y = _mm512_rsqrt14_ps(r2);
+    return mul(y, fnmadd(mul(set1(0.5f), r2), mul(y, y), set1(1.5f)));
+  }
+  PDEM_V512 Vec inv(Vec v)
+  {
+    const Vec q = _mm512_rcp14_ps(v);
+    return mul(q, fnmadd(v, q, set1(2.0f)));
+  }
+  // The energy in double, as the other loops sum it.
+  PDEM_V512 __m512d add_to(__m512d sum, Vec v, double k)
+  {
+    sum = _mm512_fmadd_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(v)), _mm512_set1_pd(k), sum);
+    return _mm512_fmadd_pd(_mm512_cvtps_pd(_mm512_extractf32x8_ps(v, 1)), _mm512_set1_pd(k), sum);
+  }
+};
+#undef PDEM_V512
+
+// One row, one vector of its points at a time, in either precision (mixed: u in place of x,
+// s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) as in sweep_offset).
+template <class Real, bool WITH_ENERGY, bool ALPHA>
+__attribute__((target(PDEM_AVX512))) double sweep_row_avx512(const RowBonds &bonds, int r, const PointsOf<Real> &p,
+                                                              std::uint8_t *flags, Real *, OverLimit &over_limit)
 {
+  using V = V512<Real>;
+  using Vec = typename V::Vec;
+  using Mask = typename V::Mask;
+  constexpr bool MIXED = std::is_same_v<Real, float>;
+  constexpr int W = V::width;
   const Row &row = bonds.rows[r];
   const int n = row.length, i0 = row.start;
   const RowOffset *const offsets = bonds.offsets.data() + row.first_offset;
-  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), three_halves = _mm512_set1_pd(1.5);
-  const __m512d half = _mm512_set1_pd(0.5), r2_floor = _mm512_set1_pd(1e-200);
-  const __m512d no_raise = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  const Vec zero = V::set1(Real(0)), r2_floor = V::set1(MIXED ? Real(1e-30) : Real(1e-200));
+  const Vec no_raise = V::set1(-std::numeric_limits<Real>::infinity());
   const size_t first_report = over_limit.size();
-  __m512d energy = zero;
-  for (int t = 0; t < n; t += 8) {
-    const __mmask8 in_row = n - t >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - t)) - 1);
+  __m512d energy = _mm512_setzero_pd();
+  for (int t = 0; t < n; t += W) {
+    const Mask in_row = n - t >= W ? Mask(~0u) : Mask((1u << (n - t)) - 1);
     const int a = i0 + t;
-    const __m512d xi = _mm512_loadu_pd(p.x + a), yi = _mm512_loadu_pd(p.y + a), zi = _mm512_loadu_pd(p.z + a);
-    const __m512d raise_i = ALPHA ? _mm512_loadu_pd(p.raise + a) : zero;
-    __m512d ax = zero, ay = zero, az = zero, ra = no_raise;
+    const Vec xi = V::load(p.x + a), yi = V::load(p.y + a), zi = V::load(p.z + a);
+    const Vec raise_i = ALPHA ? V::load(p.raise + a) : zero;
+    Vec ax = zero, ay = zero, az = zero, ra = no_raise;
     for (int q = 0; q < row.noffsets; q++) {
       const RowOffset &o = offsets[q];
       const int b = a + o.offset;
       std::uint8_t *const slot = flags + row.first_bond + static_cast<long>(q) * n + t;
-      const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(p.x + b), xi);
-      const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(p.y + b), yi);
-      const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(p.z + b), zi);
-      const __m512d r2 =
-          _mm512_max_pd(r2_floor, _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz))));
-      const __m512d h = _mm512_mul_pd(half, r2);
-      __m512d y = _mm512_rsqrt14_pd(r2);    // 1/r
-      y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
-      y = _mm512_mul_pd(y, _mm512_fnmadd_pd(h, _mm512_mul_pd(y, y), three_halves));
-      const __m512d s = _mm512_fmsub_pd(_mm512_mul_pd(r2, y), _mm512_set1_pd(o.inv_ref_length), one);
-      const __m128i bytes = _mm_maskz_loadu_epi8(in_row, slot);
-      const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(bytes, bytes));
-      __m512d limit = _mm512_set1_pd(o.crit_stretch);
-      if (ALPHA) {
-        const __m512d raise = _mm512_mask_mul_pd(no_raise, was, _mm512_set1_pd(-o.alpha), s);
-        ra = _mm512_max_pd(ra, raise);
-        _mm512_storeu_pd(p.raise_next + b, _mm512_max_pd(_mm512_loadu_pd(p.raise_next + b), raise));
-        limit = _mm512_add_pd(limit, _mm512_min_pd(raise_i, _mm512_loadu_pd(p.raise + b)));
+      const Vec hx = V::sub(V::load(p.x + b), xi), hy = V::sub(V::load(p.y + b), yi), hz = V::sub(V::load(p.z + b), zi);
+      Vec dx = hx, dy = hy, dz = hz, ex = zero, ey = zero, ez = zero;
+      if constexpr (MIXED) {
+        ex = V::set1(o.ref[0]), ey = V::set1(o.ref[1]), ez = V::set1(o.ref[2]);
+        dx = V::add(ex, hx), dy = V::add(ey, hy), dz = V::add(ez, hz);
       }
-      const __mmask8 live = was & static_cast<__mmask8>(~_mm512_cmp_pd_mask(s, limit, _CMP_GT_OQ));
+      const Vec r2 = V::max(r2_floor, V::fmadd(dx, dx, V::fmadd(dy, dy, V::mul(dz, dz))));
+      const Vec y = V::inv_sqrt(r2);    // 1/r
+      Vec s;
+      if constexpr (MIXED) {
+        // r^2 - xi^2 = 2 xi.eta + eta.eta, over |xi| (r + |xi|)
+        const Vec two = V::set1(2.0f);
+        const Vec grown = V::fmadd(hx, V::fmadd(two, ex, hx), V::fmadd(hy, V::fmadd(two, ey, hy), V::mul(hz, V::fmadd(two, ez, hz))));
+        const Vec sum = V::add(V::mul(r2, y), V::set1(o.ref_length));
+        s = V::mul(V::mul(grown, V::set1(1.0f / o.ref_length)), V::inv(sum));
+      } else {
+        s = V::fmsub(V::mul(r2, y), V::set1(o.inv_ref_length), V::set1(1.0));
+      }
+      const __m128i bytes = _mm_maskz_loadu_epi8(in_row, slot);
+      const Mask was = static_cast<Mask>(_mm_test_epi8_mask(bytes, bytes));
+      Vec limit = V::set1(static_cast<Real>(o.crit_stretch));
+      if (ALPHA) {
+        const Vec raise = V::mask_mul(no_raise, was, V::set1(static_cast<Real>(-o.alpha)), s);
+        ra = V::max(ra, raise);
+        V::store(p.raise_next + b, V::max(V::load(p.raise_next + b), raise));
+        limit = V::add(limit, V::min(raise_i, V::load(p.raise + b)));
+      }
+      const Mask live = was & static_cast<Mask>(~V::greater(s, limit));
       if (live != was) {
         _mm_mask_storeu_epi8(slot, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
         report_over_limit(over_limit, first_report, r, q);
       }
       // (k/xi) s / r per unit of the bond vector, summed for intact bonds (`live`) only.
-      const __m512d fr = _mm512_mul_pd(_mm512_set1_pd(o.stiffness_length * o.inv_ref_length), _mm512_mul_pd(s, y));
+      const Vec fr = V::mul(V::set1(static_cast<Real>(o.stiffness_length * o.inv_ref_length)), V::mul(s, y));
       if (WITH_ENERGY) {
-        const __m512d s_live = _mm512_maskz_mov_pd(live, s);
-        energy = _mm512_fmadd_pd(_mm512_mul_pd(s_live, s_live), _mm512_set1_pd(0.5 * o.stiffness_length), energy);
+        const Vec s_live = V::zero_unless(live, s);
+        energy = V::add_to(energy, V::mul(s_live, s_live), 0.5 * o.stiffness_length);
       }
-      ax = _mm512_mask3_fmadd_pd(fr, dx, ax, live);
-      ay = _mm512_mask3_fmadd_pd(fr, dy, ay, live);
-      az = _mm512_mask3_fmadd_pd(fr, dz, az, live);
-      _mm512_storeu_pd(p.fx + b, _mm512_mask3_fnmadd_pd(fr, dx, _mm512_loadu_pd(p.fx + b), live));
-      _mm512_storeu_pd(p.fy + b, _mm512_mask3_fnmadd_pd(fr, dy, _mm512_loadu_pd(p.fy + b), live));
-      _mm512_storeu_pd(p.fz + b, _mm512_mask3_fnmadd_pd(fr, dz, _mm512_loadu_pd(p.fz + b), live));
+      ax = V::fmadd_in(live, fr, dx, ax);
+      ay = V::fmadd_in(live, fr, dy, ay);
+      az = V::fmadd_in(live, fr, dz, az);
+      V::store(p.fx + b, V::fnmadd_in(live, fr, dx, V::load(p.fx + b)));
+      V::store(p.fy + b, V::fnmadd_in(live, fr, dy, V::load(p.fy + b)));
+      V::store(p.fz + b, V::fnmadd_in(live, fr, dz, V::load(p.fz + b)));
     }
-    _mm512_storeu_pd(p.fx + a, _mm512_add_pd(_mm512_loadu_pd(p.fx + a), ax));
-    _mm512_storeu_pd(p.fy + a, _mm512_add_pd(_mm512_loadu_pd(p.fy + a), ay));
-    _mm512_storeu_pd(p.fz + a, _mm512_add_pd(_mm512_loadu_pd(p.fz + a), az));
-    if (ALPHA) _mm512_storeu_pd(p.raise_next + a, _mm512_max_pd(_mm512_loadu_pd(p.raise_next + a), ra));
+    V::store(p.fx + a, V::add(V::load(p.fx + a), ax));
+    V::store(p.fy + a, V::add(V::load(p.fy + a), ay));
+    V::store(p.fz + a, V::add(V::load(p.fz + a), az));
+    if (ALPHA) V::store(p.raise_next + a, V::max(V::load(p.raise_next + a), ra));
   }
   return WITH_ENERGY ? _mm512_reduce_add_pd(energy) : 0.0;
-}
-
-// Mixed precision: u in place of x, s = (2 xi.eta + eta.eta) / (|xi| (|xi + eta| + |xi|)) as in
-// sweep_offset.
-template <bool WITH_ENERGY, bool ALPHA>
-__attribute__((target(PDEM_AVX512))) double sweep_row_avx512_mixed(const RowBonds &bonds, int r,
-                                                                    const RowPointsMixed &p, std::uint8_t *flags,
-                                                                    OverLimit &over_limit)
-{
-  const Row &row = bonds.rows[r];
-  const int n = row.length, i0 = row.start;
-  const RowOffset *const offsets = bonds.offsets.data() + row.first_offset;
-  const __m512 zero = _mm512_setzero_ps(), two = _mm512_set1_ps(2.0f), three_halves = _mm512_set1_ps(1.5f);
-  const __m512 half = _mm512_set1_ps(0.5f), r2_floor = _mm512_set1_ps(1e-30f);
-  const __m512 no_raise = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
-  const size_t first_report = over_limit.size();
-  __m512d energy = _mm512_setzero_pd();    // the sum over offsets in double, as the other loops
-  for (int t = 0; t < n; t += 16) {
-    const __mmask16 in_row = n - t >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - t)) - 1);
-    const int a = i0 + t;
-    const __m512 ui = _mm512_loadu_ps(p.x + a), vi = _mm512_loadu_ps(p.y + a), wi = _mm512_loadu_ps(p.z + a);
-    const __m512 raise_i = ALPHA ? _mm512_loadu_ps(p.raise + a) : zero;
-    __m512 ax = zero, ay = zero, az = zero, ra = no_raise;
-    for (int q = 0; q < row.noffsets; q++) {
-      const RowOffset &o = offsets[q];
-      const int b = a + o.offset;
-      std::uint8_t *const slot = flags + row.first_bond + static_cast<long>(q) * n + t;
-      const __m512 ex = _mm512_set1_ps(o.ref[0]), ey = _mm512_set1_ps(o.ref[1]), ez = _mm512_set1_ps(o.ref[2]);
-      const __m512 hx = _mm512_sub_ps(_mm512_loadu_ps(p.x + b), ui);
-      const __m512 hy = _mm512_sub_ps(_mm512_loadu_ps(p.y + b), vi);
-      const __m512 hz = _mm512_sub_ps(_mm512_loadu_ps(p.z + b), wi);
-      const __m512 dx = _mm512_add_ps(ex, hx), dy = _mm512_add_ps(ey, hy), dz = _mm512_add_ps(ez, hz);
-      const __m512 r2 =
-          _mm512_max_ps(r2_floor, _mm512_fmadd_ps(dx, dx, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dz, dz))));
-      __m512 y = _mm512_rsqrt14_ps(r2);    // 1/r
-      y = _mm512_mul_ps(y, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(y, y), three_halves));
-      // r^2 - xi^2 = 2 xi.eta + eta.eta, over |xi| (r + |xi|), 1/(r + |xi|) refined once
-      const __m512 grown = _mm512_fmadd_ps(
-          hx, _mm512_fmadd_ps(two, ex, hx),
-          _mm512_fmadd_ps(hy, _mm512_fmadd_ps(two, ey, hy), _mm512_mul_ps(hz, _mm512_fmadd_ps(two, ez, hz))));
-      const __m512 sum = _mm512_add_ps(_mm512_mul_ps(r2, y), _mm512_set1_ps(o.ref_length));
-      __m512 inv_sum = _mm512_rcp14_ps(sum);
-      inv_sum = _mm512_mul_ps(inv_sum, _mm512_fnmadd_ps(sum, inv_sum, two));
-      const __m512 s = _mm512_mul_ps(_mm512_mul_ps(grown, _mm512_set1_ps(1.0f / o.ref_length)), inv_sum);
-      const __m128i bytes = _mm_maskz_loadu_epi8(in_row, slot);
-      const __mmask16 was = _mm_test_epi8_mask(bytes, bytes);
-      __m512 limit = _mm512_set1_ps(static_cast<float>(o.crit_stretch));
-      if (ALPHA) {
-        const __m512 raise = _mm512_mask_mul_ps(no_raise, was, _mm512_set1_ps(static_cast<float>(-o.alpha)), s);
-        ra = _mm512_max_ps(ra, raise);
-        _mm512_storeu_ps(p.raise_next + b, _mm512_max_ps(_mm512_loadu_ps(p.raise_next + b), raise));
-        limit = _mm512_add_ps(limit, _mm512_min_ps(raise_i, _mm512_loadu_ps(p.raise + b)));
-      }
-      const __mmask16 live = was & static_cast<__mmask16>(~_mm512_cmp_ps_mask(s, limit, _CMP_GT_OQ));
-      if (live != was) {
-        _mm_mask_storeu_epi8(slot, in_row, _mm_maskz_mov_epi8(live, _mm_set1_epi8(1)));
-        report_over_limit(over_limit, first_report, r, q);
-      }
-      const __m512 fr = _mm512_mul_ps(_mm512_set1_ps(static_cast<float>(o.stiffness_length * o.inv_ref_length)),
-                                      _mm512_mul_ps(s, y));
-      if (WITH_ENERGY) {
-        const __m512 s_live = _mm512_maskz_mov_ps(live, s), s2 = _mm512_mul_ps(s_live, s_live);
-        const __m512d k = _mm512_set1_pd(0.5 * o.stiffness_length);
-        energy = _mm512_fmadd_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(s2)), k, energy);
-        energy = _mm512_fmadd_pd(_mm512_cvtps_pd(_mm512_extractf32x8_ps(s2, 1)), k, energy);
-      }
-      ax = _mm512_mask3_fmadd_ps(fr, dx, ax, live);
-      ay = _mm512_mask3_fmadd_ps(fr, dy, ay, live);
-      az = _mm512_mask3_fmadd_ps(fr, dz, az, live);
-      _mm512_storeu_ps(p.fx + b, _mm512_mask3_fnmadd_ps(fr, dx, _mm512_loadu_ps(p.fx + b), live));
-      _mm512_storeu_ps(p.fy + b, _mm512_mask3_fnmadd_ps(fr, dy, _mm512_loadu_ps(p.fy + b), live));
-      _mm512_storeu_ps(p.fz + b, _mm512_mask3_fnmadd_ps(fr, dz, _mm512_loadu_ps(p.fz + b), live));
-    }
-    _mm512_storeu_ps(p.fx + a, _mm512_add_ps(_mm512_loadu_ps(p.fx + a), ax));
-    _mm512_storeu_ps(p.fy + a, _mm512_add_ps(_mm512_loadu_ps(p.fy + a), ay));
-    _mm512_storeu_ps(p.fz + a, _mm512_add_ps(_mm512_loadu_ps(p.fz + a), az));
-    if (ALPHA) _mm512_storeu_ps(p.raise_next + a, _mm512_max_ps(_mm512_loadu_ps(p.raise_next + a), ra));
-  }
-  return WITH_ENERGY ? _mm512_reduce_add_pd(energy) : 0.0;
-}
-
-// The row sweep signature of the other instruction sets (the AVX-512 loops keep no sums in `own`).
-template <class Real, bool WITH_ENERGY, bool ALPHA> double sweep_row_avx512(PDEM_ROW_ARGS(Real))
-{
-  if constexpr (std::is_same_v<Real, double>)
-    return sweep_row_avx512_double<WITH_ENERGY, ALPHA>(bonds, r, p, flags, over_limit);
-  else
-    return sweep_row_avx512_mixed<WITH_ENERGY, ALPHA>(bonds, r, p, flags, over_limit);
 }
 #pragma GCC diagnostic pop
 #undef PDEM_AVX512
