@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -598,6 +599,28 @@ TEST(PairPMB, MixedPrecisionFollowsTheDoubleRun)
     EXPECT_EQ(rows_double, 0.0) << "bonds in single-precision rows with precision double";
     expect_mixed_follows_double(mixed, dbl, pe_mixed, pe_double, "coefficients '" + coeff + "'");
   }
+}
+
+// PDEM_ROWS_ISA names the row loop to use at most (portable, avx2, avx512). Another value is
+// ignored with a warning that names the variable and the loop used, and the run goes on; the log
+// line of the built bonds names the loop in either case.
+TEST(PairPMB, UnknownRowLoopNameWarns)
+{
+  const std::string log = scratch_path("rows_isa.log");
+  setenv("PDEM_ROWS_ISA", "AVX512", 1);
+  {
+    LammpsSession lmp;
+    lmp.run("log " + log + "\n" + punched_block("newton on") + "run 10\nlog none");
+  }
+  unsetenv("PDEM_ROWS_ISA");
+  if (LammpsSession::world_rank() != 0) return;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("WARNING: pair_style pdem/pmb: environment variable PDEM_ROWS_ISA=AVX512 is not portable, avx2 "
+                      "or avx512; ignored (row loop "),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("bytes per bond; lattice-row loop "), std::string::npos);
 }
 
 // Mixed precision takes each row's reference bonds from x0; where x0 is not the configuration
