@@ -316,7 +316,8 @@ __attribute__((target(PDEM_AVX512))) double sweep_row_avx512(const RowBonds &bon
       if constexpr (MIXED) {
         // r^2 - xi^2 = 2 xi.eta + eta.eta, over |xi| (r + |xi|)
         const Vec two = V::set1(2.0f);
-        const Vec grown = V::fmadd(hx, V::fmadd(two, ex, hx), V::fmadd(hy, V::fmadd(two, ey, hy), V::mul(hz, V::fmadd(two, ez, hz))));
+        const Vec grown = V::fmadd(hx, V::fmadd(two, ex, hx),
+                                   V::fmadd(hy, V::fmadd(two, ey, hy), V::mul(hz, V::fmadd(two, ez, hz))));
         const Vec sum = V::add(V::mul(r2, y), V::set1(o.ref_length));
         s = V::mul(V::mul(grown, V::set1(1.0f / o.ref_length)), V::inv(sum));
       } else {
@@ -394,11 +395,12 @@ template <class Real>
 double sweep_rows(RowBonds &bonds, const PointsOf<Real> &p, OverLimit &over_limit, bool with_energy, RowIsa isa)
 {
   const auto sweep = pick_row_sweep<Real>(isa, with_energy, bonds.any_alpha);
-  std::vector<Real> own;
+  std::vector<Real> own;    // the row points' sums of the portable and AVX2 loops (AVX-512 keeps them in registers)
+  const bool needs_own = isa != RowIsa::avx512;
   double energy = 0.0;
   for (int r = 0; r < static_cast<int>(bonds.rows.size()); r++) {
     const size_t need = 4 * static_cast<size_t>(bonds.rows[r].length) + row_padding;
-    if (own.size() < need) own.resize(need);
+    if (needs_own && own.size() < need) own.resize(need);
     energy += sweep(bonds, r, p, bonds.intact.data(), own.data(), over_limit);
   }
   return energy;
@@ -427,7 +429,8 @@ RowIsa best_row_isa()
 {
   static const RowIsa best = [] {
     RowIsa cap = RowIsa::avx512;
-    if (const char *asked = std::getenv("PDEM_ROWS_ISA")) row_isa_named(asked, cap);    // else ignored (pair_style warns)
+    // An unknown name leaves the cap (pair_style pdem/pmb warns of it).
+    if (const char *asked = std::getenv("PDEM_ROWS_ISA")) row_isa_named(asked, cap);
     for (RowIsa isa : {RowIsa::avx512, RowIsa::avx2})
       if (isa <= cap && cpu_has(isa)) return isa;
     return RowIsa::portable;
