@@ -259,6 +259,7 @@ def plot_3d(res, x0, damage, png, title="", unit=1e3, max_points=40000):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
     sel = np.flatnonzero(damage > res["threshold"])
     if len(sel) > max_points:
         sel = np.random.default_rng(0).choice(sel, max_points, replace=False)
@@ -266,17 +267,20 @@ def plot_3d(res, x0, damage, png, title="", unit=1e3, max_points=40000):
     p = np.column_stack([x0[sel, 0] - c0[0], x0[sel, 1] - c0[1], x0[sel, 2] - res["surface"]]) * unit
     fig = plt.figure(figsize=(11, 4.8))
     span = float(np.max(np.abs(p[:, :2]))) if len(p) else 1.0
-    depth = float(-p[:, 2].min()) if len(p) else 1.0
+    # Damage only at the surface (depth 0) would give a flat box with unreadable z ticks: keep the
+    # box at least 0.3 times as deep as its half-width.
+    depth = max(float(-p[:, 2].min()) if len(p) else 0.0, 0.3 * span)
     for k, (elev, label) in enumerate(((30, "from above"), (-30, "from below"))):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d")
         sc = ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=damage[sel], s=3, cmap="turbo", vmin=0, vmax=1, lw=0)
         ax.set_xlim(-span, span)
         ax.set_ylim(-span, span)
-        ax.set_zlim(-max(depth, 1e-9), 0)
+        ax.set_zlim(-depth, 0)
         try:
-            ax.set_box_aspect((2 * span, 2 * span, max(depth, 1e-9)))
+            ax.set_box_aspect((2 * span, 2 * span, depth))
         except (AttributeError, ValueError):
             pass
+        ax.zaxis.set_major_locator(MaxNLocator(4))
         ax.view_init(elev=elev, azim=-60)
         ax.set_xlabel("x (mm)", fontsize=8)
         ax.set_ylabel("y (mm)", fontsize=8)
