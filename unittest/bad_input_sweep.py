@@ -48,6 +48,8 @@ CASES = [
     ("pmb: zero horizon", PD + "pair_style pdem/pmb 0\n", "must be a positive length"),
     ("pmb: negative horizon", PD + "pair_style pdem/pmb -1e-3\n", "must be a positive length"),
     ("pmb: text horizon", PD + "pair_style pdem/pmb wide\n", "must be a positive length"),
+    # numbers too large for a double or an int once crashed the run (an uncaught std::out_of_range)
+    ("pmb: horizon overflows", PD + "pair_style pdem/pmb 1e400\n", "must be a positive length, got '1e400'"),
     ("pmb: unknown keyword", PD + "pair_style pdem/pmb 0.003 fast yes\n", "unknown keyword 'fast'"),
     ("pmb: missing E", GOOD + "pair_coeff 1 1 rho 2200 s0 5e-4\n", "needs E, rho and one of s0 or G0"),
     ("pmb: zero E", GOOD + "pair_coeff 1 1 E 0 rho 2200 s0 5e-4\n", "keyword E expects a positive number"),
@@ -55,6 +57,14 @@ CASES = [
     ("pmb: zero s0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 0\n", "keyword s0 expects a positive number"),
     ("pmb: text G0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 G0 tough\n", "keyword G0 expects a number"),
     ("pmb: yield above s0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 yield 2e-3\n", "must be below the critical"),
+    # s0 from G0 = 10 J/m^2 at this horizon: sqrt(5 G0 / (9 K delta)), K = E/(3(1-2/4)), about 3.5e-4
+    ("pmb: yield above s0 from G0", GOOD + "pair_coeff * * E 22.35e9 rho 2200 G0 10 yield 1e-2\nrun 0\n",
+     "yield stretch 0.01 must be below the critical stretch"),
+    ("pmb: respa", PD + PMB + "pair_coeff 2 2 E 22.35e9 rho 2200 s0 5e-4\nrun_style respa 2 2\nrun 0\n",
+     "pdem/pmb does not support run_style respa"),
+    ("pmb: two instances", PD + "pair_style hybrid/overlay pdem/pmb 0.0030001 pdem/pmb 0.0030001\n"
+     "pair_coeff 1 1 pdem/pmb 1 E 22.35e9 rho 2200 s0 5e-4\npair_coeff 2 2 pdem/pmb 2 E 22.35e9 rho 2200 s0 5e-4\n"
+     "run 0\n", "may be used once per simulation"),
     ("pmb: Poisson ratio", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 nu 0.3\n", "fixes Poisson's ratio at 1/4"),
     ("pmb: wrong mass", PD + PMB + "pair_coeff 2 2 E 22.35e9 rho 2200 s0 5e-4\nset type 1 mass 1.0\nrun 0\n",
      "has mass 1 but rho*volume"),
@@ -64,6 +74,14 @@ CASES = [
     # pair pdem/hertz/mindlin
     ("contact: unknown style keyword", SPHERES + "pair_style pdem/hertz/mindlin soft\n", "unknown keyword 'soft'"),
     ("contact: zero E", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 0 nu 0.3\n", "keyword E expects a positive"),
+    ("contact: E overflows", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e400 nu 0.3\n",
+     "keyword E expects a finite number"),
+    ("contact: second E negative", PD + "pair_style pdem/hertz/mindlin\npair_coeff 1 2 E 70e9 -5 nu 0.25\n",
+     "keyword E expects a positive number (Young's modulus, pressure units), got -5"),
+    ("contact: respa", SPHERES + HM + "run_style respa 2 2\nrun 0\n", "pdem/hertz/mindlin does not support run_style respa"),
+    ("contact: two instances", SPHERES + "pair_style hybrid/overlay pdem/hertz/mindlin pdem/hertz/mindlin\n"
+     "pair_coeff * * pdem/hertz/mindlin 1 E 206e9 nu 0.28\npair_coeff * * pdem/hertz/mindlin 2 E 206e9 nu 0.28\n"
+     "run 0\n", "may be used once per simulation"),
     ("contact: nu out of range", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.5\n", "Poisson's ratio in (-1, 0.5)"),
     ("contact: restitution 0", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.3 restitution 0\n", "in (0,1]"),
     ("contact: negative friction", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 1e9 nu 0.3 friction -0.1\n", ">= 0"),
@@ -75,6 +93,9 @@ CASES = [
     # fix pdem/adapt
     ("adapt: no N", SPHERES + HM + "fix a all pdem/adapt\n", "expected 'fix ID group pdem/adapt N"),
     ("adapt: dtmin above dtmax", SPHERES + HM + "fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8\n", "is larger than dtmax"),
+    ("adapt: dtmin above the timestep", SPHERES + HM + "timestep 1e-8\nfix a all pdem/adapt 1 dtmin 1e-6\nrun 0\n",
+     "dtmin 1e-06 is larger than dtmax 1e-08 (the deck's timestep"),
+    ("adapt: N overflows", SPHERES + HM + "fix a all pdem/adapt 99999999999\n", "must be a positive integer"),
     ("adapt: negative dtmin", SPHERES + HM + "fix a all pdem/adapt 1 dtmin -1\n", "keyword dtmin expects a positive"),
     ("adapt: pd safety above 1", SPHERES + HM + "fix a all pdem/adapt 1 pd 2\n", "in (0,1]"),
     ("adapt: every criterion off", SPHERES + HM + "fix a all pdem/adapt 1 pd off contact off displace off\nrun 0\n",
@@ -85,17 +106,23 @@ CASES = [
     ("damage: wrong extension", PD + PMB + "fix d all pdem/damage 10 out.dat\n", "must end in .h5 or .hdf5"),
     ("damage: threshold 1", PD + PMB + "fix d all pdem/damage 10 out.h5 threshold 1\n", "in [0,1)"),
     ("damage: bad field", PD + PMB + "fix d all pdem/damage 10 out.h5 fields stress\n", "must be c_ID, f_ID or v_name"),
+    ("damage: N overflows", PD + PMB + "fix d all pdem/damage 99999999999 out.h5\n", "must be a positive integer"),
+    ("damage: column overflows", PD + PMB + "fix d all pdem/damage 10 out.h5 fields c_s[99999999999]\n",
+     "is too large"),
     ("damage: unknown compute", PD + PMB + "pair_coeff 2 2 E 1e9 rho 2200 s0 1e-3\nfix d all pdem/damage 10 out.h5 fields c_nope\nrun 0\n",
      "no compute with ID nope"),
     ("damage: atom style without x0", SPHERES + HM + "fix d all pdem/damage 10 out.h5\n", "needs the reference positions"),
     # fix pdem/guard, compute pdem/damage/atom
     ("guard: no N", SPHERES + HM + "fix g all pdem/guard\n", "expected 'fix ID group pdem/guard N'"),
     ("guard: zero N", SPHERES + HM + "fix g all pdem/guard 0\n", "expected 'fix ID group pdem/guard N'"),
+    ("guard: N overflows", SPHERES + HM + "fix g all pdem/guard 99999999999\n", "expected 'fix ID group pdem/guard N'"),
     ("damage/atom: argument", PD + PMB + "compute c all pdem/damage/atom 3\n", "it takes no arguments"),
     ("damage/atom: without pdem/pmb", SPHERES + HM + "compute c all pdem/damage/atom\nrun 0\n", "needs pair style pdem/pmb"),
     # compute pdem/fragments
     ("fragments: threshold 2", PD + PMB + "compute f all pdem/fragments damage_threshold 2\n", "in [0,1)"),
     ("fragments: min_points 0", PD + PMB + "compute f all pdem/fragments min_points 0\n", "a whole number >= 1"),
+    ("fragments: min_points overflows", PD + PMB + "compute f all pdem/fragments min_points 99999999999999999999\n",
+     "a whole number >= 1"),
     ("fragments: unknown keyword", PD + PMB + "compute f all pdem/fragments size 3\n", "unknown keyword 'size'"),
     ("fragments: without pdem/pmb", SPHERES + HM + "compute f all pdem/fragments\nthermo_style custom step c_f[1]\n"
      "run 0\n", "needs pair style pdem/pmb"),

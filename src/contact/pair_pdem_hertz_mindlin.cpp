@@ -131,7 +131,7 @@ void PairHertzMindlin::coeff(int narg, char **arg)
     const double first = args.number(narg, arg, iarg, range, meaning);
     second = not_given;
     if (single_pair && iarg + 2 < narg && utils::is_double(arg[iarg + 2])) {
-      second = args.number(narg, arg, iarg + 1, range, meaning);
+      second = args.number(narg, arg, iarg + 1, range, meaning, arg[iarg]);
       iarg++;
     }
     return first;
@@ -234,6 +234,13 @@ void PairHertzMindlin::init_style()
                       "use 'atom_style sphere' or 'atom_style hybrid sphere peri'");
   if (!comm->ghost_velocity)
     error->all(FLERR, "Pair style pdem/hertz/mindlin needs ghost velocities: add 'comm_modify vel yes'");
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Pair style pdem/hertz/mindlin does not support run_style respa: use run_style verlet");
+  // A second instance would share the one contact-history fix. pair_match(..., nsub 0) finds this
+  // style unless a hybrid holds more than one of it.
+  if (!force->pair_match("pdem/hertz/mindlin", 1, 0))
+    error->all(FLERR, "Pair style pdem/hertz/mindlin may be used once per simulation: one sub-style takes "
+                      "every contact pair (pair_coeff I J per pair)");
 
   any_damping = any_friction = any_rolling = false;
   for (int i = 1; i <= atom->ntypes; i++)

@@ -28,9 +28,9 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
   if (narg < 4)
     error->all(FLERR, "Illegal fix pdem/adapt command: expected 'fix ID group pdem/adapt N [pd s] [contact K] "
                       "[displace f] [dtmin t] [dtmax t]'");
-  if (!utils::is_integer(arg[3]) || std::stoi(arg[3]) < 1)
+  nevery = positive_int(arg[3]);
+  if (nevery < 1)
     error->all(FLERR, "fix pdem/adapt: N (every how many steps) must be a positive integer, got '{}'", arg[3]);
-  nevery = std::stoi(arg[3]);
   for (int iarg = 4; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     auto value_or_off = [&](Range range, const char *meaning) {
@@ -75,7 +75,12 @@ void FixAdaptiveTimeStep::init()
     error->all(FLERR, "fix pdem/adapt does not support run_style respa");
   pmb = dynamic_cast<PairPMB *>(force->pair_match("^pdem/pmb", 0));
   contact = dynamic_cast<PairHertzMindlin *>(force->pair_match("^pdem/hertz/mindlin", 0));
-  if (dtmax == 0.0) dtmax = update->dt;    // the deck's timestep is the ceiling unless given
+  // The deck's timestep is the ceiling unless given. Taken once: at a later run's start update->dt
+  // is this fix's own last step, not the deck's.
+  if (dtmax == 0.0) dtmax = update->dt;
+  if (dtmin > dtmax)
+    error->all(FLERR, "fix pdem/adapt: dtmin {} is larger than dtmax {}{}", dtmin, dtmax,
+               dtmax_given ? "" : " (the deck's timestep, the ceiling when dtmax is not given)");
   if (pd_safety == 0.0 && contact_steps == 0.0 && max_move == 0.0)
     error->all(FLERR, "fix pdem/adapt: every criterion (pd, contact, displace) is off");
 }

@@ -1,5 +1,6 @@
 #include "fix/fix_pdem_damage.h"
 
+#include "common/parse.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
 
@@ -89,9 +90,9 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   if (narg < 5)
     error->all(FLERR, "Illegal fix pdem/damage command: expected 'fix ID group pdem/damage N file.h5 "
                       "[threshold phi] [last yes|no] [fields c_ID v_name f_ID[k] ...] [globals c_ID[k] v_name ...]'");
-  if (!utils::is_integer(arg[3]) || std::stoi(arg[3]) < 1)
+  nevery = positive_int(arg[3]);
+  if (nevery < 1)
     error->all(FLERR, "fix pdem/damage: N (every how many steps) must be a positive integer, got '{}'", arg[3]);
-  nevery = std::stoi(arg[3]);
   file = arg[4];
   if (!utils::strmatch(file, "\\.h5$") && !utils::strmatch(file, "\\.hdf5$"))
     error->all(FLERR, "fix pdem/damage: the file name must end in .h5 or .hdf5, got '{}'", file);
@@ -102,7 +103,7 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
     if (key == "threshold") {
       if (iarg + 1 >= narg || !utils::is_double(arg[iarg + 1]))
         error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1)");
-      threshold = std::stod(arg[++iarg]);
+      threshold = text_to_double(arg[++iarg]);
       if (!(threshold >= 0.0 && threshold < 1.0))
         error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1), got {}", threshold);
     } else if (key == "last") {
@@ -124,7 +125,9 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
         f.kind = name[0];
         const size_t bracket = name.find('[');
         f.id = name.substr(2, bracket == std::string::npos ? std::string::npos : bracket - 2);
-        f.column = bracket == std::string::npos ? 0 : std::stoi(name.substr(bracket + 1));
+        f.column = bracket == std::string::npos ? 0 : positive_int(name.substr(bracket + 1, name.size() - bracket - 2));
+        if (bracket != std::string::npos && f.column < 1)
+          error->all(FLERR, "fix pdem/damage: the column of {} name '{}' is too large", global ? "global" : "field", name);
         (global ? globals : fields).push_back(f);
       }
       if (iarg == first) error->all(FLERR, "fix pdem/damage: keyword {} needs at least one name", key);

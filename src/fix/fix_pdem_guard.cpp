@@ -1,5 +1,7 @@
 #include "fix/fix_pdem_guard.h"
 
+#include "common/parse.h"
+
 #include "atom.h"
 #include "error.h"
 #include "update.h"
@@ -13,10 +15,10 @@ namespace PDEM {
 
 FixGuard::FixGuard(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 {
-  if (narg != 4 || !utils::is_integer(arg[3]) || std::stoi(arg[3]) < 1)
+  nevery = narg == 4 ? positive_int(arg[3]) : 0;
+  if (nevery < 1)
     error->all(FLERR, "Illegal fix pdem/guard command: expected 'fix ID group pdem/guard N' with N a positive "
                       "integer (check every N steps)");
-  nevery = std::stoi(arg[3]);
 }
 
 int FixGuard::setmask() { return POST_INTEGRATE | END_OF_STEP; }

@@ -42,10 +42,10 @@ ComputeFragments::ComputeFragments(LAMMPS *lmp, int narg, char **arg) : Compute(
       if (iarg + 1 >= narg)
         error->all(FLERR, "compute pdem/fragments: keyword min_points needs a value (a whole number >= 1)");
       const std::string text = arg[iarg + 1];
-      if (!utils::is_integer(text) || std::stoll(text) < 1 || std::stoll(text) > 1000000000)
+      min_points = positive_int(text);
+      if (min_points < 1 || min_points > 1000000000)
         error->all(FLERR, "compute pdem/fragments: keyword min_points expects a whole number >= 1 (smallest "
                           "body counted as a fragment), got '{}'", text);
-      min_points = static_cast<int>(std::stoll(text));
     } else {
       error->all(FLERR, "compute pdem/fragments: unknown keyword '{}' (known: damage_threshold min_points); {}",
                  key, usage);

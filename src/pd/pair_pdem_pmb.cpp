@@ -110,10 +110,10 @@ void PairPMB::settings(int narg, char **arg)
   if (narg < 1)
     error->all(FLERR, "Illegal pair_style pdem/pmb command: expected 'pair_style pdem/pmb <horizon> "
                       "[partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no] [precision double|mixed]'");
-  if (!utils::is_double(arg[0]) || !(std::stod(arg[0]) > 0.0))
+  horizon = utils::is_double(arg[0]) ? text_to_double(arg[0]) : 0.0;
+  if (!(std::isfinite(horizon) && horizon > 0.0))
     error->all(FLERR, "pair_style pdem/pmb: the horizon (first argument) must be a positive length, got '{}'",
                arg[0]);
-  horizon = std::stod(arg[0]);
   partial_volume = true;
   surface_correction = false;
   lattice_rows = true;
@@ -155,10 +155,10 @@ void PairPMB::coeff(int narg, char **arg)
   double alpha_given = not_given;
   for (int iarg = 2; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (key == "E") youngs = args.number(narg, arg, iarg, Range::Positive, "Young's modulus, Pa");
-    else if (key == "rho") rho = args.number(narg, arg, iarg, Range::Positive, "mass density, kg/m^3");
+    if (key == "E") youngs = args.number(narg, arg, iarg, Range::Positive, "Young's modulus, pressure units");
+    else if (key == "rho") rho = args.number(narg, arg, iarg, Range::Positive, "mass density, mass/volume");
     else if (key == "s0") s0 = args.number(narg, arg, iarg, Range::Positive, "critical stretch");
-    else if (key == "G0") g0 = args.number(narg, arg, iarg, Range::Positive, "fracture energy, J/m^2");
+    else if (key == "G0") g0 = args.number(narg, arg, iarg, Range::Positive, "fracture energy, energy/area");
     else if (key == "yield") yield = args.number(narg, arg, iarg, Range::Positive, "yield stretch");
     else if (key == "alpha")
       alpha_given = args.number(narg, arg, iarg, Range::NonNegative, "compression factor of the critical stretch");
@@ -225,7 +225,13 @@ void PairPMB::derive_pair(int i, int j)
     yield = std::min(yi, yj);
   }
   if (!given(yield)) yield = unbounded;
-  if (yield >= s0) yield = unbounded;    // a bond that breaks before it yields is elastic
+  // A yield given for this pair must lie below its s0, also when s0 comes from G0 or from the
+  // two types; one inherited by an interface from its weaker type may not, and then the bond
+  // breaks before it yields: it is elastic.
+  if (given(yield_in[i][j]) && yield >= s0)
+    error->all(FLERR, "pair_coeff (pdem/pmb) {} {}: yield stretch {} must be below the critical stretch {} (from "
+                      "{})", i, j, yield, s0, given(crit_stretch_in[i][j]) ? "s0" : "G0 or the two types' values");
+  if (yield >= s0) yield = unbounded;
 
   // alpha: given, else the mean of the two types' (0 where a type gives none).
   auto type_alpha = [&](int t) { return given(alpha_in[t][t]) ? alpha_in[t][t] : 0.0; };
@@ -277,6 +283,13 @@ void PairPMB::init_style()
                             "avx512; ignored (row loop {})",
                      name, row_isa_name(best_row_isa()));
 
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Pair style pdem/pmb does not support run_style respa: use run_style verlet");
+  // A second pdem/pmb (two sub-styles of one hybrid) would share the one bond storage fix.
+  // pair_match(..., nsub 0) finds this style unless a hybrid holds more than one of it.
+  if (!force->pair_match("pdem/pmb", 1, 0))
+    error->all(FLERR, "Pair style pdem/pmb may be used once per simulation: give all PD types to one "
+                      "pdem/pmb sub-style (an interface between types I J is a pair_coeff I J line)");
   any_plastic = false;
   any_alpha = false;
   max_crit_stretch = 0.0;

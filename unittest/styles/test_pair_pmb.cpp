@@ -918,7 +918,7 @@ TEST(PairPMB, BadInputGivesClearErrors)
       {"pair_style pdem/pmb 0.003 precision single", "keyword precision expects double or mixed, got 'single'"},
       {"pair_style pdem/pmb 0.003 precision", "keyword precision needs a value (double or mixed)"},
       {"pair_style pdem/pmb 0.003 precision mixed lattice_rows no", "precision mixed applies to the bonds in lattice rows"},
-      {"pair_coeff 1 1 E abc rho 2200 s0 1e-3", "keyword E expects a number (Young's modulus, Pa), got 'abc'"},
+      {"pair_coeff 1 1 E abc rho 2200 s0 1e-3", "keyword E expects a number (Young's modulus, pressure units), got 'abc'"},
       {"pair_coeff 1 1 E -1 rho 2200 s0 1e-3", "keyword E expects a positive number"},
       {"pair_coeff 1 1 E 1e9 rho 0 s0 1e-3", "keyword rho expects a positive number"},
       {"pair_coeff 1 1 E 1e9 rho 2200", "needs E, rho and one of s0 or G0"},
