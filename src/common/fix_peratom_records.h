@@ -46,7 +46,13 @@ class FixPerAtomRecords : public LAMMPS_NS::Fix {
     double **extra = atom->extra;
     int m = 0;
     for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-    unpack_exchange(nlocal, &extra[nlocal][m + 1]);
+    const int stored = static_cast<int>(extra[nlocal][m]);
+    // A record of another length was written by a PDEM with another layout (e.g. before the
+    // alpha raise was stored): reading on would shift every value after the difference.
+    const int read = 1 + unpack_exchange(nlocal, &extra[nlocal][m + 1]);
+    if (read != stored)
+      error->one(FLERR, "fix {}: a restart record of {} values where this PDEM version reads {}: the restart "
+                        "file was written by another version of PDEM and cannot be continued", style, stored, read);
   }
 
  protected:
