@@ -37,7 +37,7 @@ struct ArgReader {
   std::string command;    // e.g. "pair_coeff (pdem/pmb)"
 
   // Value of `keyword`, which sits at arg[iarg]; its value is arg[iarg + 1]. For a keyword with
-  // several values, `key` names it in the messages while iarg points before the value read.
+  // several values, `key_name` names it in the messages while iarg points before the value read.
   double number(int narg, char **arg, int iarg, Range range, const char *meaning, const char *key_name = nullptr) const
   {
     const std::string key = key_name ? key_name : arg[iarg];
