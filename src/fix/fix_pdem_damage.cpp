@@ -107,9 +107,8 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       if (!(threshold >= 0.0 && threshold < 1.0))
         error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1), got {}", threshold);
     } else if (key == "last") {
-      if (iarg + 1 >= narg || (std::string(arg[iarg + 1]) != "yes" && std::string(arg[iarg + 1]) != "no"))
-        error->all(FLERR, "fix pdem/damage: keyword last expects yes or no");
-      last_snapshot = std::string(arg[++iarg]) == "yes";
+      last_snapshot = ArgReader{error, lmp, "fix pdem/damage"}.yes_no(narg, arg, iarg);
+      iarg++;
     } else if (key == "fields" || key == "globals") {
       // Names up to the next keyword: per-atom fields, or global values written as attributes.
       const bool global = key == "globals";
