@@ -95,6 +95,7 @@ CASES = [
     ("adapt: dtmin above dtmax", SPHERES + HM + "fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8\n", "is larger than dtmax"),
     ("adapt: dtmin above the timestep", SPHERES + HM + "timestep 1e-8\nfix a all pdem/adapt 1 dtmin 1e-6\nrun 0\n",
      "dtmin 1e-06 is larger than dtmax 1e-08 (the deck's timestep"),
+    ("adapt: until negative", SPHERES + HM + "fix a all pdem/adapt 1 until -2e-6\n", "keyword until expects a number >= 0"),
     ("adapt: N overflows", SPHERES + HM + "fix a all pdem/adapt 99999999999\n", "must be a positive integer"),
     ("adapt: negative dtmin", SPHERES + HM + "fix a all pdem/adapt 1 dtmin -1\n", "keyword dtmin expects a positive"),
     ("adapt: pd safety above 1", SPHERES + HM + "fix a all pdem/adapt 1 pd 2\n", "in (0,1]"),

@@ -1,4 +1,5 @@
 #include "contact/fix_pdem_contacts.h"
+#include "common/profile.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -60,6 +61,10 @@ void FixContacts::ensure_width(int n)
 {
   if (n > width) reallocate(std::max(n, 2 * width), nvalues);
 }
+
+int FixContacts::setmask() { return LAMMPS_NS::FixConst::POST_RUN; }
+
+void FixContacts::post_run() { profile::report(lmp, world); }
 
 void FixContacts::grow_arrays(int nmax)
 {

@@ -30,6 +30,10 @@ class FixContacts : public FixPerAtomRecords {
     return nullptr;
   }
 
+  // No per-step work; at a run's end it prints the plugin's section timers when they are on.
+  int setmask() override;
+  void post_run() override;
+
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
   void set_arrays(int) override;

@@ -1,6 +1,7 @@
 #include "contact/pair_pdem_hertz_mindlin.h"
 
 #include "common/parse.h"
+#include "common/profile.h"
 #include "contact/fix_pdem_contacts.h"
 #include "laws/hertz_mindlin.h"
 #include "pd/fix_pdem_bonds.h"
@@ -461,7 +462,11 @@ void PairHertzMindlin::compute(int eflag, int vflag)
       &PairHertzMindlin::eval<true, false, true, false>,   &PairHertzMindlin::eval<true, false, true, true>,
       &PairHertzMindlin::eval<true, true, false, false>,   &PairHertzMindlin::eval<true, true, false, true>,
       &PairHertzMindlin::eval<true, true, true, false>,    &PairHertzMindlin::eval<true, true, true, true>};
-  refresh_candidates(update->setupflag != 0);
+  {
+    profile::Scope timer(profile::contact_candidates);
+    refresh_candidates(update->setupflag != 0);
+  }
+  profile::Scope timer(profile::contact_pairs);
   const int which = (any_damping ? 8 : 0) + (any_friction ? 4 : 0) + (any_rolling ? 2 : 0) + (limit_damping ? 0 : 1);
   (this->*kernels[which])(ev && eflag_either, ev && vflag_either);
 }

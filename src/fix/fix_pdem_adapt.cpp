@@ -1,4 +1,5 @@
 #include "fix/fix_pdem_adapt.h"
+#include "common/profile.h"
 
 #include "common/global_restart.h"
 #include "common/parse.h"
@@ -12,6 +13,7 @@
 #include "modify.h"
 #include "output.h"
 #include "pair.h"
+#include "timer.h"
 #include "update.h"
 
 #include <cmath>
@@ -27,9 +29,9 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
   const ArgReader args{error, lmp, "fix pdem/adapt"};
   if (narg < 4)
     error->all(FLERR, "Illegal fix pdem/adapt command: expected 'fix ID group pdem/adapt N [pd s] [contact K] "
-                      "[displace f] [dtmin t] [dtmax t]'");
-  nevery = positive_int(arg[3]);
-  if (nevery < 1)
+                      "[displace f] [dtmin t] [dtmax t] [until t]'");
+  nevery = adapt_every = positive_int(arg[3]);
+  if (adapt_every < 1)
     error->all(FLERR, "fix pdem/adapt: N (every how many steps) must be a positive integer, got '{}'", arg[3]);
   for (int iarg = 4; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
@@ -49,11 +51,16 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
       dtmin = args.number(narg, arg, iarg, Range::Positive, "smallest time step");
     } else if (key == "dtmax") {
       dtmax = args.number(narg, arg, iarg, Range::Positive, "largest time step");
+    } else if (key == "until") {
+      stop_time = args.number(narg, arg, iarg, Range::NonNegative, "elapsed simulated time at which the run ends");
     } else {
-      error->all(FLERR, "fix pdem/adapt: unknown keyword '{}' (known: pd contact displace dtmin dtmax)", key);
+      error->all(FLERR, "fix pdem/adapt: unknown keyword '{}' (known: pd contact displace dtmin dtmax until)",
+                 key);
     }
   }
   dtmax_given = dtmax > 0.0;
+  // The end test needs every step; the criteria still run every N steps.
+  if (stop_time >= 0.0) nevery = 1;
   if (dtmin > 0.0 && dtmax > 0.0 && dtmin > dtmax)
     error->all(FLERR, "fix pdem/adapt: dtmin {} is larger than dtmax {}", dtmin, dtmax);
 
@@ -67,7 +74,7 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
   restart_global = 1;
 }
 
-int FixAdaptiveTimeStep::setmask() { return END_OF_STEP; }
+int FixAdaptiveTimeStep::setmask() { return END_OF_STEP | POST_RUN; }
 
 void FixAdaptiveTimeStep::init()
 {
@@ -87,7 +94,26 @@ void FixAdaptiveTimeStep::init()
 
 void FixAdaptiveTimeStep::setup(int) { adapt(); }
 
-void FixAdaptiveTimeStep::end_of_step() { adapt(); }
+void FixAdaptiveTimeStep::end_of_step()
+{
+  if (update->ntimestep % adapt_every == 0) adapt();
+  if (stop_time < 0.0) return;
+  const double elapsed = update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+  if (elapsed >= stop_time && !stopped_run) {
+    // As fix halt ... error continue: the run ends after this step, a following run may start.
+    stopped_run = true;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "fix pdem/adapt: elapsed time {:.8g} s reached until {:.8g} s at step {}: run ends\n",
+                     elapsed, stop_time, update->ntimestep);
+    timer->force_timeout();
+  }
+}
+
+void FixAdaptiveTimeStep::post_run()
+{
+  if (stopped_run) timer->reset_timeout();
+  stopped_run = false;
+}
 
 double FixAdaptiveTimeStep::displacement_limit() const
 {
@@ -109,6 +135,7 @@ double FixAdaptiveTimeStep::displacement_limit() const
 
 void FixAdaptiveTimeStep::adapt()
 {
+  profile::Scope timer(profile::adapt);
   // Every criterion is collective; a criterion that is off or has nothing to limit costs nothing.
   double wanted = HUGE_VAL;
   limit = NONE;

@@ -18,6 +18,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   void init() override;
   void setup(int) override;
   void end_of_step() override;
+  void post_run() override;
   double compute_scalar() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
@@ -32,6 +33,11 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   double max_move = 0.1;           // fraction of a radius (or PD spacing) per step; 0 = off
   double dtmin = 0.0, dtmax = 0.0; // 0 = no bound (dtmax defaults to the deck's timestep)
   bool dtmax_given = false;        // dtmax from the fix command, not from the deck's timestep
+  int adapt_every = 1;             // N: steps between adaptations (nevery is 1 with until)
+  // until: the run ends after the step at which the elapsed time reaches this (s); < 0 = no end.
+  // It replaces 'fix halt 1 v_time >= T', which would schedule the energy computes for every step.
+  double stop_time = -1.0;
+  bool stopped_run = false;
   int limit = NONE;
   double last_wanted = 0.0;        // the step the criteria asked for, before clamping
   LAMMPS_NS::bigint dtmin_hits = 0;

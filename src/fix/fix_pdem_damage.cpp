@@ -1,4 +1,5 @@
 #include "fix/fix_pdem_damage.h"
+#include "common/profile.h"
 
 #include "common/parse.h"
 #include "pd/fix_pdem_bonds.h"
@@ -294,6 +295,7 @@ std::vector<double> FixDamageOutput::field_values(const Field &f) const
 
 void FixDamageOutput::write_snapshot()
 {
+  profile::Scope timer(profile::output);
   last_written = update->ntimestep;
   modify->clearstep_compute();
   auto *bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));

@@ -1,4 +1,5 @@
 #include "pd/compute_pdem_damage_atom.h"
+#include "common/profile.h"
 
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
@@ -31,6 +32,7 @@ void ComputeDamageAtom::init()
 
 void ComputeDamageAtom::compute_peratom()
 {
+  profile::Scope timer(profile::damage);
   invoked_peratom = update->ntimestep;
   if (atom->nmax > nmax) {
     memory->destroy(damage);

@@ -1,4 +1,5 @@
 #include "pd/fix_pdem_bonds.h"
+#include "common/profile.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -147,6 +148,12 @@ int FixBonds::unpack_exchange(int i, double *buf)
     if (has_plastic_set) plastic_set[i][p] = buf[m++];
   }
   return m;
+}
+
+void FixBonds::post_run()
+{
+  save_listed_state(true);
+  profile::report(lmp, world);
 }
 
 int FixBonds::setmask()

@@ -31,7 +31,7 @@ class FixBonds : public FixPerAtomRecords {
   void setup_pre_exchange() override { save_listed_state(); }
   void pre_exchange() override { save_listed_state(); }
   void min_pre_exchange() override { save_listed_state(); }
-  void post_run() override { save_listed_state(true); }
+  void post_run() override;
   std::function<void(bool run_end)> listed_state_saver;
 
   void grow_arrays(int) override;

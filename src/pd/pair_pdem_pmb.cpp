@@ -1,6 +1,7 @@
 #include "pd/pair_pdem_pmb.h"
 
 #include "common/parse.h"
+#include "common/profile.h"
 #include "laws/pmb.h"
 #include "pd/fix_pdem_bonds.h"
 
@@ -1143,7 +1144,11 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
-  if (ROWS) energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global, want_virial ? vghost : nullptr);
+  if (ROWS) {
+    profile::Scope timer(profile::pmb_rows);
+    energy_sum += eval_rows(TALLY != int(Tally::none) && eflag_global, want_virial ? vghost : nullptr);
+  }
+  profile::Scope list_timer(profile::pmb_list);    // to the end: the bonds outside rows
   const int *const first = ROWS ? rest_first.data() : first_bond.data();
   const int *const rest = rest_bonds.data();
   if (ROWS && rest_copies_stale) copy_rest_bonds();
@@ -1320,9 +1325,15 @@ void PairPMB::compute(int eflag, int vflag)
     error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", bonds_fix_id);
   if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
   const bool list_may_change = list_stale || neighbor->ago == 0;    // the same on every rank
-  if (list_stale || (neighbor->ago == 0 && !refresh_ghost_partners())) compile_bond_list();
-  else if (neighbor->ago == 0) rest_copies_stale = true;    // ghost partners re-resolved in the list
+  bool refreshed = false;
+  if (!list_stale && neighbor->ago == 0) {
+    profile::Scope timer(profile::pmb_ghosts);
+    refreshed = refresh_ghost_partners();
+  }
   if (list_may_change) {
+    profile::Scope timer(profile::pmb_relist);
+    if (!refreshed) compile_bond_list();
+    else rest_copies_stale = true;    // ghost partners re-resolved in the list
     resolve_missing_partners();
     if (mixed_precision) recentre_rows();    // after: points that lost their last partners count as broken
     bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list

@@ -172,6 +172,39 @@ TEST(FixAdapt, DisplacementLimitClampsAndElapsedTime)
   }
 }
 
+// until T ends a long run after the first step whose end time reaches T, with the adaptive step
+// varying through a contact. The reference walks the same scene one step at a time and stops by
+// hand at that step: the step count and the time must be the same, and a following
+// run must go on (the stop does not stick, as with fix halt ... error continue).
+TEST(FixAdapt, UntilEndsTheRunAtTheStepThatReachesTheTime)
+{
+  const double R = 0.01, v = 2.0, until = 4.0e-4;
+  const std::string fix = "fix a all pdem/adapt 1 contact 30 displace 0.01";
+  long reference_steps = 0;
+  double reference_time = 0.0;
+  {
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, 1e-5, v, fix));
+    lmp.run("run 0");
+    while (lmp.thermo("time") < until && reference_steps < 100000) {
+      lmp.run("run 1 pre no post no");
+      reference_steps++;
+    }
+    reference_time = lmp.thermo("time");
+  }
+  ASSERT_GT(reference_steps, 10) << "the scene must take many steps to reach T";
+  LammpsSession lmp;
+  lmp.run(two_spheres(R, 1e-5, v, fix + fmt::format(" until {}", until)));
+  lmp.run("run 1000000");
+  EXPECT_EQ(lmp.thermo("step"), static_cast<double>(reference_steps));
+  // The same steps; LAMMPS sums the elapsed time per run (atime + steps * dt since the last dt
+  // change), so one long run and single steps group the same sum differently: round-off only.
+  EXPECT_NEAR(lmp.thermo("time"), reference_time, 1e-12 * reference_time);
+  EXPECT_GE(lmp.thermo("time"), until);
+  lmp.run("unfix a\nfix a all pdem/adapt 1 contact 30 displace 0.01\nrun 5");
+  EXPECT_EQ(lmp.thermo("step"), static_cast<double>(reference_steps + 5)) << "a later run is not stopped";
+}
+
 TEST(FixAdapt, BadInputGivesClearErrors)
 {
   const std::string scene = pd_block(0.001, 3, 0.003, "");
@@ -185,6 +218,8 @@ TEST(FixAdapt, BadInputGivesClearErrors)
       {"fix a all pdem/adapt 1 contact abc", "keyword contact expects a number"},
       {"fix a all pdem/adapt 1 displace -1", "keyword displace expects a positive number"},
       {"fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8", "dtmin 1e-06 is larger than dtmax 1e-08"},
+      {"fix a all pdem/adapt 1 until -1", "keyword until expects a number >= 0"},
+      {"fix a all pdem/adapt 1 until", "keyword until needs a value"},
       {"fix a all pdem/adapt 1 speed 2", "unknown keyword 'speed'"},
       {"fix a all pdem/adapt 1 pd off contact off displace off\nrun 0", "every criterion (pd, contact, displace) is off"},
       {"run_style respa 2 2\nfix a all pdem/adapt 1\nrun 0", "does not support run_style respa"},
