@@ -32,6 +32,9 @@ ROOT = Path(__file__).resolve().parent.parent
 LAUNCHER = ROOT / "tools" / "pdem-lmp"
 
 
+KEPT_MARKER = "<!-- Sections below: not written by tools/bench_suite.py, which keeps them. -->"
+
+
 def load_bench_pmb():
     return pdem_machine.load_script(ROOT / "tools" / "bench_pmb.py", "bench_pmb")
 
@@ -309,7 +312,13 @@ def main():
         say(bond_loop_floor())
         say("")
 
-    Path(args.doc).write_text("\n".join(page) + "\nReproduce: `tools/bench_suite.py` (about 10 minutes).\n")
+    # Sections measured by other tools (tools/pdem_profile.py, tools/timestep_study.py) follow a
+    # marker line; they are kept as they are.
+    doc = Path(args.doc)
+    kept = ""
+    if doc.exists() and KEPT_MARKER in doc.read_text():
+        kept = "\n" + doc.read_text()[doc.read_text().index(KEPT_MARKER):]
+    doc.write_text("\n".join(page) + "\nReproduce: `tools/bench_suite.py` (about 10 minutes).\n" + kept)
     print(f"wrote {args.doc}")
 
 

@@ -46,6 +46,12 @@ pdem_style_test(test_pair_hertz_mindlin styles/test_pair_hertz_mindlin.cpp NP 2)
 pdem_style_test(test_fix_adapt styles/test_fix_adapt.cpp NP 2)
 pdem_style_test(test_fix_damage styles/test_fix_damage.cpp NP 2)
 pdem_style_test(test_stability styles/test_stability.cpp NP 2)
+# 1 rank against 4 and 8 (oversubscribed on a 2-core machine): the impact scene before its first break.
+foreach(np 4 8)
+  add_test(NAME test_stability_np${np} COMMAND "${PDEM_MPIEXEC}" ${PDEM_MPIEXEC_FLAGS} -np ${np}
+           $<TARGET_FILE:test_stability> --gtest_filter=Stability.ImpactAgreesOnOneAndManyRanksUntilTheFirstBondBreaks)
+  set_tests_properties(test_stability_np${np} PROPERTIES TIMEOUT 600 PROCESSORS 2)
+endforeach()
 pdem_style_test(test_compute_fields styles/test_compute_fields.cpp NP 2)
 pdem_style_test(test_compute_fragments styles/test_compute_fragments.cpp NP 2)
 pdem_style_test(test_erosion_stream styles/test_erosion_stream.cpp NP 2)
@@ -142,6 +148,10 @@ set_tests_properties(example_brittle_cylinder_bad_m PROPERTIES ENVIRONMENT PDEM_
 add_test(NAME damage_extent_tool
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_damage_extent_tool.py")
 set_tests_properties(damage_extent_tool PROPERTIES TIMEOUT 120)
+# tools/pdem_profile.py and the plugin's section timers on the sphere-on-plate deck.
+add_test(NAME profile_tool
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_profile_tool.py")
+set_tests_properties(profile_tool PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # The cone-crack tool on synthetic point clouds with known cones (numpy, h5py, matplotlib: the venv).
 if(EXISTS "${PDEM_PYTHON}")
   add_test(NAME cone_crack_tool

@@ -23,19 +23,18 @@ namespace profile {
     pmb_list,             // pdem/pmb: the general bond-list loop (bonds outside rows, per-atom tallies)
     pmb_relist,           // pdem/pmb: bond list and row compile after atoms migrated or were sorted
     pmb_ghosts,           // pdem/pmb: ghost partners re-resolved after a re-neighbouring
-    pmb_comm,             // pdem/pmb: its own forward communication (alpha raises)
     contact_pairs,        // pdem/hertz/mindlin: the contact loop
     contact_candidates,   // pdem/hertz/mindlin: candidate list (neighbor list less bonded pairs)
     adapt,                // fix pdem/adapt: the stable and contact time-step limits
     damage,               // compute pdem/damage/atom
-    output,               // fix pdem/damage: HDF5 snapshots
+    output,               // fix pdem/damage: HDF5 snapshots (their damage compute included)
     nsections
   };
 
   inline const char *name(int s)
   {
     static const char *const names[nsections] = {
-        "pmb rows", "pmb list", "pmb relist", "pmb ghosts", "pmb comm", "contact pairs",
+        "pmb rows", "pmb list", "pmb relist", "pmb ghosts", "contact pairs",
         "contact candidates", "adapt dt", "damage compute", "hdf5 output"};
     return names[s];
   }

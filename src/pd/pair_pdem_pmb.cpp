@@ -401,6 +401,10 @@ void PairPMB::build_families()
   };
   const int ncells = ncell[0] * ncell[1] * ncell[2];
   std::vector<int> head(ncells, -1), next(nall, -1);
+  // Each point's spacing V^(1/3), once: the pair loop below meets every point ~1000 times.
+  std::vector<double> spacing_of(nall, 0.0);
+  for (int i : pd) spacing_of[i] = std::cbrt(vfrac[i]);
+  const double reach_sq = reach * reach;
   for (int i : pd) {
     const int c = (cell_of(x[i], 2) * ncell[1] + cell_of(x[i], 1)) * ncell[0] + cell_of(x[i], 0);
     next[i] = head[c];
@@ -413,7 +417,7 @@ void PairPMB::build_families()
   for (int i = 0; i < nlocal; i++) {
     if (!setflag[type[i]][type[i]]) continue;
     const int c[3] = {cell_of(x[i], 0), cell_of(x[i], 1), cell_of(x[i], 2)};
-    const double dx_i = std::cbrt(vfrac[i]);
+    const double dx_i = spacing_of[i];
     auto &fam = family[i];
     for (int cz = std::max(0, c[2] - 1); cz <= std::min(ncell[2] - 1, c[2] + 1); cz++)
       for (int cy = std::max(0, c[1] - 1); cy <= std::min(ncell[1] - 1, c[1] + 1); cy++)
@@ -421,10 +425,12 @@ void PairPMB::build_families()
           for (int j = head[(cz * ncell[1] + cy) * ncell[0] + cx]; j >= 0; j = next[j]) {
             if (j == i) continue;
             const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-            const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            const double r_sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if (r_sq > reach_sq) continue;    // beyond any family (beta is 0 there)
+            const double r = std::sqrt(r_sq);
             if (r == 0.0)
               error->one(FLERR, "Pair pdem/pmb: PD points {} and {} coincide", tag[i], tag[j]);
-            const double spacing = 0.5 * (dx_i + std::cbrt(vfrac[j]));
+            const double spacing = 0.5 * (dx_i + spacing_of[j]);
             const double beta = partial_volume ? laws::partial_volume_factor(r, horizon, spacing)
                                                : (r <= horizon ? 1.0 : 0.0);
             if (beta <= 0.0) continue;

@@ -5,10 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <numeric>
 #include <string>
+#include <tuple>
+#include <vector>
 
 using PDEM::test::LammpsSession;
 using PDEM::test::scratch_path;
@@ -484,4 +489,58 @@ run 1
 )");
     EXPECT_NE(err.find("PD points 1 and 2 coincide"), std::string::npos) << err;
   }
+}
+
+// The impact scene of the brittle cylinder in miniature (PD block, steel sphere, hybrid/overlay,
+// neighbor multi, adaptive step, alpha) on 1 rank and on all ranks of the job (2, 4 or 8: ctest
+// test_stability_np2, _np4, _np8; 4 and 8 oversubscribe a 2-core machine), split across the
+// block, newton on and off. Slow enough that no bond breaks (checked): before the first break
+// nothing amplifies round-off, so every point and the sphere must agree to round-off. Tolerance:
+// forces are summed in another order on N ranks, ~1e-16 of the 18 mm box per step over ~300
+// steps; 1e-13 m is 1e-10 of the spacing, and the sphere's velocity to 1e-11 of its 5 m/s.
+TEST(Stability, ImpactAgreesOnOneAndManyRanksUntilTheFirstBondBreaks)
+{
+  int np = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  if (np < 2) GTEST_SKIP() << "runs under mpirun -np 2, 4 and 8 (ctest test_stability_np2/np4/np8)";
+  struct Result {
+    std::vector<double> x;    // every PD point, sorted by its initial position
+    double sphere_vz = 0.0, max_damage = 0.0, contact_force = 0.0;
+  };
+  PDEM::test::compare_one_and_all_ranks(
+      [](LammpsSession &lmp, const std::string &preamble) {
+        lmp.run(hard_impact(0.002, "E 205e9 nu 0.3", "0 0 -5",
+                            "pair_coeff 1 1 pdem/pmb E 22.35e9 rho 2200 s0 5e-4 alpha 0.25\n"
+                            "compute fz all property/atom fz\n",
+                            preamble));
+        const auto x0 = lmp.gather("x", 3);
+        lmp.run("run 320");    // the sphere touches at step ~220 and is stopped near step 330
+        const auto x = lmp.gather("x", 3), v = lmp.gather("v", 3), fz = lmp.gather("c_fz", 1);
+        const size_t n = x.size() / 3 - 1;    // the sphere is the last atom
+        std::vector<size_t> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        auto key = [&](size_t i) {
+          return std::make_tuple(std::lround(x0[3 * i + 2] / 1e-5), std::lround(x0[3 * i + 1] / 1e-5),
+                                 std::lround(x0[3 * i] / 1e-5));
+        };
+        std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+        Result r;
+        for (size_t i : order)
+          for (int d = 0; d < 3; d++) r.x.push_back(x[3 * i + d]);
+        r.sphere_vz = v[3 * n + 2];
+        r.contact_force = fz[n];
+        r.max_damage = lmp.global_compute("maxdmg");
+        return r;
+      },
+      [](const Result &serial, const Result &parallel, const std::string &newton) {
+        ASSERT_EQ(serial.max_damage, 0.0) << "the comparison is meant for the run before the first break";
+        ASSERT_GT(serial.contact_force, 0.0) << "the sphere must be in contact at the end";
+        ASSERT_GT(serial.sphere_vz, -4.0) << "the contact must have slowed the sphere";
+        ASSERT_EQ(parallel.x.size(), serial.x.size());
+        double worst = 0.0;
+        for (size_t k = 0; k < serial.x.size(); k++) worst = std::max(worst, std::fabs(parallel.x[k] - serial.x[k]));
+        EXPECT_LT(worst, 1e-13) << newton;
+        EXPECT_NEAR(parallel.sphere_vz, serial.sphere_vz, 1e-11 * 5.0) << newton;
+        EXPECT_EQ(parallel.max_damage, 0.0) << newton;
+      });
 }
