@@ -56,6 +56,13 @@ CASES = [
     ("pmb: negative rho", GOOD + "pair_coeff 1 1 E 1e9 rho -1 s0 5e-4\n", "keyword rho expects a positive number"),
     ("pmb: zero s0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 0\n", "keyword s0 expects a positive number"),
     ("pmb: text G0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 G0 tough\n", "keyword G0 expects a number"),
+    # A modulus near the largest double overflowed the micromodulus: NaN forces from the first step.
+    ("pmb: E overflows the micromodulus", GOOD + "pair_coeff * * E 1e300 rho 2200 s0 5e-4\nrun 0\n",
+     "is not a finite number: E is out of range"),
+    ("pmb: dimension 2", PD.replace("units si\n", "units si\ndimension 2\n").replace("lattice sc 0.001", "lattice sq 0.001")
+     .replace("region box block 0 4 0 4 0 4", "boundary p p p\nregion box block 0 4 0 4 -0.5 0.5")
+     + PMB.replace("pair_coeff 1 1", "pair_coeff * *") + "run 0\n",
+     "'dimension 2' is not supported"),
     ("pmb: yield above s0", GOOD + "pair_coeff 1 1 E 1e9 rho 2200 s0 1e-3 yield 2e-3\n", "must be below the critical"),
     # s0 from G0 = 10 J/m^2 at this horizon: sqrt(5 G0 / (9 K delta)), K = E/(3(1-2/4)), about 3.5e-4
     ("pmb: yield above s0 from G0", GOOD + "pair_coeff * * E 22.35e9 rho 2200 G0 10 yield 1e-2\nrun 0\n",
@@ -95,6 +102,8 @@ CASES = [
     ("adapt: dtmin above dtmax", SPHERES + HM + "fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8\n", "is larger than dtmax"),
     ("adapt: dtmin above the timestep", SPHERES + HM + "timestep 1e-8\nfix a all pdem/adapt 1 dtmin 1e-6\nrun 0\n",
      "dtmin 1e-06 is larger than dtmax 1e-08 (the deck's timestep"),
+    ("adapt: timestep 0 and no dtmax", SPHERES + HM + "timestep 0\nfix a all pdem/adapt 1\nrun 0\n",
+     "and that is 0: give 'dtmax t' or a positive timestep"),
     ("adapt: until negative", SPHERES + HM + "fix a all pdem/adapt 1 until -2e-6\n", "keyword until expects a number >= 0"),
     ("adapt: N overflows", SPHERES + HM + "fix a all pdem/adapt 99999999999\n", "must be a positive integer"),
     ("adapt: negative dtmin", SPHERES + HM + "fix a all pdem/adapt 1 dtmin -1\n", "keyword dtmin expects a positive"),

@@ -85,6 +85,9 @@ void FixAdaptiveTimeStep::init()
   // The deck's timestep is the ceiling unless given. Taken once: at a later run's start update->dt
   // is this fix's own last step, not the deck's.
   if (dtmax == 0.0) dtmax = update->dt;
+  if (!(dtmax > 0.0))
+    error->all(FLERR, "fix pdem/adapt: the ceiling on the time step is the deck's timestep when dtmax is not "
+                      "given, and that is {}: give 'dtmax t' or a positive timestep", update->dt);
   if (dtmin > dtmax)
     error->all(FLERR, "fix pdem/adapt: dtmin {} is larger than dtmax {}{}", dtmin, dtmax,
                dtmax_given ? "" : " (the deck's timestep, the ceiling when dtmax is not given)");

@@ -239,7 +239,17 @@ void PairPMB::derive_pair(int i, int j)
   const double a = given(alpha_in[i][j]) ? alpha_in[i][j] : 0.5 * (type_alpha(i) + type_alpha(j));
   alpha[i][j] = alpha[j][i] = a;
 
-  micromodulus[i][j] = micromodulus[j][i] = laws::micromodulus(youngs, horizon);
+  const double c = laws::micromodulus(youngs, horizon);
+  // A modulus near the largest double overflows c = 12 E / (pi delta^4) (or the bond forces built
+  // from it): every force would be inf or NaN from the first step.
+  if (!std::isfinite(c) || !std::isfinite(c * horizon * horizon * horizon * horizon))
+    error->all(FLERR, "pair_coeff (pdem/pmb) {} {}: E = {} Pa with horizon {} m gives the micromodulus "
+                      "12 E / (pi delta^4) = {}, which is not a finite number: E is out of range", i, j, youngs,
+               horizon, c);
+  if (std::isnan(s0))
+    error->all(FLERR, "pair_coeff (pdem/pmb) {} {}: the critical stretch from G0 and E is not a number (E = {} Pa)",
+               i, j, youngs);
+  micromodulus[i][j] = micromodulus[j][i] = c;
   crit_stretch[i][j] = crit_stretch[j][i] = s0;
   yield_stretch[i][j] = yield_stretch[j][i] = yield;
 }
@@ -286,6 +296,9 @@ void PairPMB::init_style()
 
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Pair style pdem/pmb does not support run_style respa: use run_style verlet");
+  if (domain->dimension != 3)
+    error->all(FLERR, "Pair style pdem/pmb is three-dimensional (micromodulus 12 E / (pi delta^4), families "
+                      "in a sphere): 'dimension 2' is not supported");
   // A second pdem/pmb (two sub-styles of one hybrid) would share the one bond storage fix.
   // pair_match(..., nsub 0) finds this style unless a hybrid holds more than one of it.
   if (!force->pair_match("pdem/pmb", 1, 0))
@@ -449,6 +462,16 @@ void PairPMB::build_families()
   }
   int width = 0;
   MPI_Allreduce(&widest, &width, 1, MPI_INT, MPI_MAX, world);
+  // A horizon below the spacing leaves points without bonds: the body would fall apart as a gas.
+  bigint lonely_here = 0, pd_here = 0, lonely = 0, pd_points = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (setflag[type[i]][type[i]]) pd_here++, lonely_here += family[i].empty() ? 1 : 0;
+  MPI_Allreduce(&lonely_here, &lonely, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  MPI_Allreduce(&pd_here, &pd_points, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (lonely > 0 && comm->me == 0)
+    error->warning(FLERR, "pair pdem/pmb: {} of {} PD points have no bond within the horizon {:.6g} (largest "
+                          "spacing V^(1/3) = {:.6g}): they move as free particles. Is the horizon below the "
+                          "spacing, or are they isolated?", lonely, pd_points, horizon, dx_max);
   if (width >= ghost_slot)
     error->all(FLERR, "Pair pdem/pmb: a family of {} bonds is too large (horizon / spacing too big)", width);
   bonds->set_width(std::max(width, 1), any_plastic);

@@ -1159,3 +1159,31 @@ TEST(PairPMB, PartnerBeyondTheGhostCutoffIsAnError)
   EXPECT_NE(err.find("is an intact bond partner of a point on another rank but not within its ghost cutoff"),
             std::string::npos) << err;
 }
+
+// A horizon below the lattice spacing builds no bond: the body would fly apart as a gas. The run
+// goes on (isolated PD points can be meant) with a warning that counts them and names the horizon
+// and the spacing; a body with bonds everywhere gives no such warning.
+TEST(PairPMB, PointsWithoutBondsAreCountedInAWarning)
+{
+  const double dx = 0.0005;
+  for (const double delta : {0.4 * dx, 3.0002 * dx}) {
+    const std::string log = scratch_path("lonely.log");
+    {
+      LammpsSession lmp;
+      lmp.run("log " + log + "\n" +
+              block(dx, 4, 4, 4, fmt::format("pdem/pmb {} partial_volume no", delta),
+                    fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
+              "fix nve all nve\ntimestep 1e-9\nrun 0\nlog none");
+    }
+    if (LammpsSession::world_rank() != 0) continue;
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (delta < dx)
+      EXPECT_NE(text.find("WARNING: pair pdem/pmb: 125 of 125 PD points have no bond within the horizon 0.0002 "
+                          "(largest spacing V^(1/3) = 0.0005)"),
+                std::string::npos)
+          << text;
+    else
+      EXPECT_EQ(text.find("have no bond"), std::string::npos) << text;
+  }
+}
