@@ -807,6 +807,8 @@ void PairPMB::compile_rows()
   if (2 * row_bond_count < local_bonds) return no_rows();
   row_bonds.nbonds = row_bond_count;
   rows_active = true;
+  row_slot_settled.resize(row_bonds.intact.size());
+  for (size_t k = 0; k < row_slot_settled.size(); k++) row_slot_settled[k] = row_bonds.intact[k] == 0;
   rest_first.assign(nlocal + 1, 0);
   rest_bonds.clear();
   for (int i = 0; i < nlocal; i++) {
@@ -954,7 +956,11 @@ double PairPMB::eval_rows(bool with_energy, double *virial)
     const RowOffset o = row_bonds.offsets[row.first_offset + q];
     for (int t = 0; t < row.length; t++) {
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
-      if (row_bonds.slot_intact(flag)) continue;
+      // Only slots the sweep has just cleared: holes and bonds broken before are settled, and
+      // searching the list for them again at every new break in their row made this loop cost
+      // half the sweep once damage spread (doc/performance.md, "Scene profile").
+      if (row_bonds.slot_intact(flag) || row_slot_settled[flag]) continue;
+      row_slot_settled[flag] = 1;
       // The listed bond: under the lower local index of its two ends; broken now unless it was
       // before. A hole may stand for an intact bond that is not in the row (precision mixed: its
       // x0 step is not its reference bond): the list evaluates that one, so it is left alone.
@@ -981,7 +987,9 @@ void PairPMB::clear_row_bond(int i, int j)
   const Row &row = row_bonds.rows[r];
   for (int q = 0; q < row.noffsets; q++)
     if (row_bonds.offsets[row.first_offset + q].offset == offset) {
-      row_bonds.clear_slot(row.first_bond + static_cast<long>(q) * row.length + (lo - row.start));
+      const long flag = row.first_bond + static_cast<long>(q) * row.length + (lo - row.start);
+      row_bonds.clear_slot(flag);
+      row_slot_settled[flag] = 1;
       return;
     }
 }
@@ -1534,7 +1542,7 @@ double PairPMB::bond_list_bytes() const
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
       bytes(ghost_listed) + bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
-      bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
+      bytes(row_slot_settled) + bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
       bytes(rest_copies) +
       bytes(row_coords) + bytes(row_forces) + bytes(row_anchor) + bytes(row_coords_mixed) +
       bytes(row_forces_mixed);

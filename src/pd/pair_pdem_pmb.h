@@ -142,6 +142,9 @@ class PairPMB : public LAMMPS_NS::Pair {
   bool warned_far_from_shift = false;    // once per run
   void recentre_rows();
   std::vector<std::pair<int, int>> rows_over_limit;
+  // Per row slot: 1 once its listed bond is known broken (or it is a hole), so that the bonds a
+  // sweep reports broken are looked up in the list once each.
+  std::vector<std::uint8_t> row_slot_settled;
   void compile_rows();
   // Energy only when the step tallies it; the rows' virial (sum x_i (x) f_i) added to `virial`
   // when it is not null.
