@@ -532,37 +532,56 @@ void PairPMB::compile_bond_list()
   unresolved_partners.clear();
   ghost_listed.clear();
   first_bond.assign(nlocal + 1, 0);
+  // A bond's constants from its two ends (the force loop's, and the row compile's for broken ones).
+  auto set_constants = [&](int i, int p, int j, ListedBond &bond) {
+    const double r0 = bonds->ref_length[i][p];
+    const double beta = partial_volume ? laws::partial_volume_factor(r0, horizon, 0.5 * (spacing[i] + spacing[j]))
+                                       : 1.0;
+    bond.inv_ref_length = 1.0 / r0;
+    bond.stiffness_length = micromodulus[type[i]][type[j]] * beta * vfrac[i] * vfrac[j] * r0;
+    if (surface_correction) bond.stiffness_length *= 0.5 * (surface_factor[i] + surface_factor[j]);
+    bond.crit_stretch = crit_stretch[type[i]][type[j]];
+  };
+  // Bonds broken before this compile between two local points, with their constants: the row
+  // compile takes them as slots that stay empty, so that damage does not cut the lattice rows
+  // into pieces too short to keep (the bonds left intact around them would fall to the list).
+  std::vector<std::pair<int, ListedBond>> broken_local;
+  const bool rows_wanted = lattice_rows && !any_plastic;
   for (int i = 0; i < nlocal; i++) {
     first_bond[i] = static_cast<int>(bond_list.size());
     const int n = bonds->npartner[i];
-    const int ti = type[i];
     if (n > 0 && bonds->owner[i] != tag[i])
       error->one(FLERR, "Pair pdem/pmb: atom IDs changed after the bond families were built (atom {} was atom "
                         "{}); families name their partners by ID: delete PD points with 'delete_atoms ... "
                         "compress no' and do not use 'reset_atoms id'", tag[i], bonds->owner[i]);
     for (int p = 0; p < n; p++) {
-      if (bonds->broken[i][p]) continue;
+      const bool was_broken = bonds->broken[i][p];
+      if (was_broken && !rows_wanted) continue;
       const int mapped = local_index_of(bonds->partner[i][p]);
       if (mapped < 0) {    // deleted, or beyond the ghost cutoff: resolve_missing_partners() decides
-        unresolved_partners.emplace_back(i, p);
+        if (!was_broken) unresolved_partners.emplace_back(i, p);
         continue;
       }
       // The only copy of the partner here needs no search for the closest (closest_image would return it).
       const int j = atom->sametag[mapped] < 0 ? mapped : domain->closest_image(i, mapped);
       if (j < nlocal && j < i) continue;    // listed from j's side
+      if (was_broken) {
+        if (j < nlocal) {
+          ListedBond bond;
+          bond.j = j;
+          bond.slot_i = static_cast<std::uint16_t>(p);
+          bond.slot_j = 0;    // a local partner (not looked up: the bond is not listed)
+          set_constants(i, p, j, bond);
+          broken_local.emplace_back(i, bond);
+        }
+        continue;
+      }
       ListedBond bond;
       bond.j = j;
       bond.slot_i = static_cast<std::uint16_t>(p);
       bond.slot_j = ghost_slot;    // for a local partner: set below
       if (j >= nlocal) ghost_listed.emplace_back(i, static_cast<int>(bond_list.size()));
-      const double r0 = bonds->ref_length[i][p];
-      const double beta = partial_volume
-          ? laws::partial_volume_factor(r0, horizon, 0.5 * (spacing[i] + spacing[j]))
-          : 1.0;
-      bond.inv_ref_length = 1.0 / r0;
-      bond.stiffness_length = micromodulus[ti][type[j]] * beta * vfrac[i] * vfrac[j] * r0;
-      if (surface_correction) bond.stiffness_length *= 0.5 * (surface_factor[i] + surface_factor[j]);
-      bond.crit_stretch = crit_stretch[ti][type[j]];
+      set_constants(i, p, j, bond);
       bond_list.push_back(bond);
       if (any_plastic) listed_plastic_set.push_back(bonds->plastic_set[i][p]);
     }
@@ -592,14 +611,14 @@ void PairPMB::compile_bond_list()
   listed_tags.assign(tag, tag + nlocal);
   listed_images.assign(atom->image, atom->image + nlocal);
   list_stale = false;
-  compile_rows();
+  compile_rows(broken_local);
 }
 
 // Rows of bonds that lattice points share (pd/pmb_rows.h). Points are numbered by atom ID; a bond
 // between two local points belongs to its lower-numbered end. Consecutive points whose bonds have
 // the same offsets and constants (to round-off), up to a few holes, form a row; rows shorter than
 // min_row stay in the list.
-void PairPMB::compile_rows()
+void PairPMB::compile_rows(const std::vector<std::pair<int, ListedBond>> &broken_local)
 {
   constexpr int min_row = 4;
   const int nlocal = atom->nlocal;
@@ -648,25 +667,35 @@ void PairPMB::compile_rows()
                                     std::pow(anchor_step(ki, kj, 2), 2));
     return std::fabs(length * bond.inv_ref_length - 1.0) <= same_reference;
   };
+  // Candidate b < nlisted is listed bond b; a larger one is broken_local[b - nlisted], a slot that
+  // stays empty (it fills a row's table, and is no hole, but holds no bond).
+  const int nlisted = static_cast<int>(bond_list.size());
+  auto candidate = [&](int b) -> const ListedBond & {
+    return b < nlisted ? bond_list[b] : broken_local[b - nlisted].second;
+  };
   std::vector<int> later_first(nlocal + 1, 0);
   long local_bonds = 0;    // intact local-local bonds, candidates or not: what rows must carry half of
-  for (int i = 0; i < nlocal; i++)
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
-      const ListedBond &bond = bond_list[b];
-      local_bonds += bond.slot_j != ghost_slot && bond.stiffness_length != 0.0;
-      if (!row_candidate(i, bond)) continue;
-      later_first[std::min(row_number[i], row_number[bond.j]) + 1]++;
-    }
+  auto for_each_candidate = [&](auto &&visit) {
+    for (int i = 0; i < nlocal; i++)
+      for (int b = first_bond[i]; b < first_bond[i + 1]; b++) visit(i, b);
+    for (int e = 0; e < static_cast<int>(broken_local.size()); e++) visit(broken_local[e].first, nlisted + e);
+  };
+  for_each_candidate([&](int i, int b) {
+    const ListedBond &bond = candidate(b);
+    if (b < nlisted) local_bonds += bond.slot_j != ghost_slot && bond.stiffness_length != 0.0;
+    // (a broken one carries its constants and a local slot_j, so it passes as a listed one would)
+    if (row_candidate(i, bond)) later_first[std::min(row_number[i], row_number[bond.j]) + 1]++;
+  });
   for (int k = 0; k < nlocal; k++) later_first[k + 1] += later_first[k];
   std::vector<std::pair<int, int>> later(later_first[nlocal]);
   std::vector<int> fill(later_first.begin(), later_first.end() - 1);
-  for (int i = 0; i < nlocal; i++)
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
-      const ListedBond &bond = bond_list[b];
-      if (!row_candidate(i, bond)) continue;
-      const int ki = row_number[i], kj = row_number[bond.j];
-      later[fill[std::min(ki, kj)]++] = {std::abs(kj - ki), b};
-    }
+  for_each_candidate([&](int i, int b) {
+    const ListedBond &bond = candidate(b);
+    if (!row_candidate(i, bond)) return;
+    const int ki = row_number[i], kj = row_number[bond.j];
+    later[fill[std::min(ki, kj)]++] = {std::abs(kj - ki), b};
+  });
+
   // Mostly in order already (a point's family is sorted by partner ID, and IDs give row numbers).
   for (int k = 0; k < nlocal; k++)
     if (!std::is_sorted(later.begin() + later_first[k], later.begin() + later_first[k + 1]))
@@ -729,7 +758,7 @@ void PairPMB::compile_rows()
       const int offset = later[e].first;
       while (a < table.size() && table[a].offset < offset) a++;
       if (a == table.size() || table[a].offset != offset) break;
-      if (!same_constants(k, table[a], bond_list[later[e].second])) return 0;
+      if (!same_constants(k, table[a], candidate(later[e].second))) return 0;
       a++;
     }
     if (e == later_first[k + 1]) return 1;
@@ -738,7 +767,7 @@ void PairPMB::compile_rows()
     for (e = later_first[k]; e < later_first[k + 1]; e++) {
       const auto &[offset, b] = later[e];
       while (a < table.size() && table[a].offset < offset) merged.push_back(table[a++]);
-      const ListedBond &q = bond_list[b];
+      const ListedBond &q = candidate(b);
       if (a < table.size() && table[a].offset == offset) {
         if (!same_constants(k, table[a], q)) return 0;
         merged.push_back(table[a++]);
@@ -752,6 +781,12 @@ void PairPMB::compile_rows()
   std::vector<char> in_row(bond_list.size(), 0);
   row_of_point.assign(nlocal, -1);
   long row_bond_count = 0;
+  // Intact bonds (listed candidates) among point k's candidates.
+  auto intact_of = [&](int k) {
+    long n = 0;
+    for (int e = later_first[k]; e < later_first[k + 1]; e++) n += later[e].second < nlisted;
+    return n;
+  };
   for (int k = 0; k < nlocal;) {
     table.clear();
     if (merge_point(k) == 2) table.swap(merged);
@@ -772,7 +807,13 @@ void PairPMB::compile_rows()
       filled = now_filled;
       length++;
     }
-    if (length >= min_row && !table.empty()) {
+    // A row whose slots are mostly empty (broken bonds, holes) costs more than its bonds would in
+    // the list: an empty slot costs the row loop what a bond does, and a listed bond about three
+    // times that (doc/performance.md, section 6).
+    long intact_here = 0;
+    for (int t = 0; t < length; t++) intact_here += intact_of(k + t);
+    const long slots_here = static_cast<long>(length) * static_cast<long>(table.size());
+    if (length >= min_row && !table.empty() && 3 * intact_here >= slots_here) {
       Row row;
       row.start = k, row.length = length;
       row.first_offset = static_cast<int>(row_bonds.offsets.size());
@@ -793,11 +834,12 @@ void PairPMB::compile_rows()
         int q = 0;
         for (int e = later_first[k + t]; e < later_first[k + t + 1]; e++) {
           while (table[q].offset < later[e].first) q++;
+          if (later[e].second >= nlisted) continue;    // broken: the slot stays empty
           row_bonds.intact[row.first_bond + static_cast<long>(q) * length + t] = 1;
           in_row[later[e].second] = 1;
         }
       }
-      row_bond_count += filled;
+      row_bond_count += intact_here;
       row_bonds.rows.push_back(row);
     }
     k += length;

@@ -145,7 +145,9 @@ class PairPMB : public LAMMPS_NS::Pair {
   // Per row slot: 1 once its listed bond is known broken (or it is a hole), so that the bonds a
   // sweep reports broken are looked up in the list once each.
   std::vector<std::uint8_t> row_slot_settled;
-  void compile_rows();
+  // broken_local: bonds broken before the compile between local points (point, bond with its
+  // constants), which rows take as empty slots.
+  void compile_rows(const std::vector<std::pair<int, ListedBond>> &broken_local);
   // Energy only when the step tallies it; the rows' virial (sum x_i (x) f_i) added to `virial`
   // when it is not null.
   double eval_rows(bool with_energy, double *virial);

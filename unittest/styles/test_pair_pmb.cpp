@@ -1187,3 +1187,27 @@ TEST(PairPMB, PointsWithoutBondsAreCountedInAWarning)
       EXPECT_EQ(text.find("have no bond"), std::string::npos) << text;
   }
 }
+
+// Bonds broken before the list is compiled again (here: after read_restart, 300 steps into the
+// punched block's breaking run, when 37% of its bonds are broken) are empty slots of the lattice
+// rows, not holes that cut the rows short. Before, such a compile put every bond in the list
+// once rows held less than half of them (the full-size brittle cylinder ran 3x slower from its
+// first re-sort in the damage phase). Checked: the rows hold most intact bonds after the restart,
+// and the continued run is the straight run to round-off (the tolerance of OneAndTwoRanksAgree).
+TEST(PairPMB, RowsKeepTheirBondsWhenADamagedBodyIsListedAgain)
+{
+  double in_rows_after = 0.0, damage_sum = 0.0;
+  const auto [straight, continued] = straight_and_restarted(
+      "alpha 0.25", "", 300, 340, "pmb_damaged_rows",
+      "compute rows all pair pdem/pmb\ncompute dsum all reduce sum c_dmg\nthermo_style custom step pe c_rows[1] c_dsum",
+      [&](LammpsSession &lmp) {
+        in_rows_after = lmp.global_compute("rows", 0);
+        damage_sum = lmp.global_compute("dsum");
+      });
+  expect_same(straight, continued, 1e-13, "restart of a damaged block, rows compiled with broken bonds");
+  std::printf("damage sum %.1f of 1377 points, bonds in rows after the restart %.0f\n", damage_sum, in_rows_after);
+  ASSERT_GT(damage_sum, 300.0) << "the block must be badly damaged at the restart";
+  // 73,703 of the intact block's 82,841 bonds are in rows (LatticeRowsGiveTheListsRun); with a
+  // third of them broken, at least half of the block's bonds must still be row bonds.
+  EXPECT_GT(in_rows_after, 0.5 * 82841 * (1.0 - damage_sum / 1377.0)) << "bonds in lattice rows after the restart";
+}
