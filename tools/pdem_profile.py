@@ -3,8 +3,8 @@
 
 The deck is copied into the output folder with its first run command (of more than 0 steps)
 replaced by `run WARMUP` (if --warmup > 0), `run STEPS` and `quit`, and run through tools/pdem-lmp
-with PDEM_PROFILE=1, which turns on the plugin's section timers (doc/performance.md, "Scene
-profile"). Printed, in milliseconds per step of the window run:
+with PDEM_PROFILE=1, which turns on the plugin's section timers (doc/performance.md,
+section 7). Printed, in milliseconds per step of the window run:
 
 - LAMMPS's own sections (Pair, Neigh, Comm, Output, Modify, Other), average and slowest rank;
 - the plugin's sections: pdem/pmb's lattice-row loop, its list loop, re-listing after atoms

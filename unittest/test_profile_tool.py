@@ -7,7 +7,7 @@ Checked:
 - every plugin section the deck exercises is reported: the row and list loops and the contact
   sections every step (setup included: steps + 1 calls), the HDF5 output at each of its steps;
 - the plugin's sections fit inside LAMMPS's: pdem/pmb and the contact style are part of Pair, so
-  their average sum cannot exceed Pair's average (plus the timer's own resolution);
+  their sum cannot exceed Pair's by more than the set-up evaluation that only the plugin counts;
 - without PDEM_PROFILE the plugin prints no table (the timers cost nothing when off).
 Run: python3 unittest/test_profile_tool.py (needs the built plugin: PDEM_BUILD_DIR or build/)
 """
@@ -44,8 +44,11 @@ class ProfileTool(unittest.TestCase):
         self.assertNotIn("hdf5 output", rows, out)
         pair = re.search(r"^Pair\s+([0-9.]+)", out, re.M)
         self.assertIsNotNone(pair, out)
+        # The plugin's totals include the set-up evaluation (41 calls for 40 steps), which LAMMPS's
+        # loop timer leaves out, and which is slower than a step (first touch of the arrays): 25%
+        # over Pair is allowed; a section counted twice, or time outside Pair, would exceed it.
         inside = sum(rows[s][0] for s in ("pmb rows", "pmb list", "contact pairs", "contact candidates"))
-        self.assertLessEqual(inside, float(pair.group(1)) * 1.05 + 0.01, out)
+        self.assertLessEqual(inside, float(pair.group(1)) * 1.25 + 0.05, out)
         self.assertGreater(rows["pmb rows"][0] + rows["pmb list"][0], 0.0, out)
 
     def test_output_section_counts_snapshots(self):

@@ -1,4 +1,4 @@
-// The plugin's own section timers, for tools/pdem_profile.py (doc/performance.md, "Scene profile").
+// The plugin's own section timers, for tools/pdem_profile.py (doc/performance.md, section 7).
 //
 // Off unless the environment variable PDEM_PROFILE is set to a value other than 0 when the
 // plugin is loaded: then each timed section costs two MPI_Wtime() calls, otherwise one test of a

@@ -1000,7 +1000,7 @@ double PairPMB::eval_rows(bool with_energy, double *virial)
       const long flag = row.first_bond + static_cast<long>(q) * row.length + t;
       // Only slots the sweep has just cleared: holes and bonds broken before are settled, and
       // searching the list for them again at every new break in their row made this loop cost
-      // half the sweep once damage spread (doc/performance.md, "Scene profile").
+      // half the sweep once damage spread (doc/performance.md, section 7).
       if (row_bonds.slot_intact(flag) || row_slot_settled[flag]) continue;
       row_slot_settled[flag] = 1;
       // The listed bond: under the lower local index of its two ends; broken now unless it was
