@@ -97,11 +97,17 @@ void FixAdaptiveTimeStep::init()
 
 void FixAdaptiveTimeStep::setup(int) { adapt(); }
 
+// As thermo keyword time: the time up to the last dt change plus the steps taken at this dt.
+double FixAdaptiveTimeStep::elapsed_time() const
+{
+  return update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+}
+
 void FixAdaptiveTimeStep::end_of_step()
 {
   if (update->ntimestep % adapt_every == 0) adapt();
   if (stop_time < 0.0) return;
-  const double elapsed = update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+  const double elapsed = elapsed_time();
   if (elapsed >= stop_time && !stopped_run) {
     // As fix halt ... error continue: the run ends after this step, a following run may start.
     stopped_run = true;
@@ -204,7 +210,7 @@ double FixAdaptiveTimeStep::compute_vector(int n)
 {
   if (n == 0) return update->dt;
   if (n == 1) return limit;
-  return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  return elapsed_time();
 }
 
 }    // namespace PDEM

@@ -47,6 +47,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
 
   void adapt();
   double displacement_limit() const;
+  double elapsed_time() const;
 };
 
 }    // namespace PDEM
