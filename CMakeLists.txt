@@ -51,10 +51,11 @@ target_compile_options(pdem_rows PRIVATE -Wall -Wextra -Wno-unused-parameter
 
 set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/bonded_model.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_damage_atom.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_fields_atom.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/compute_pdem_fragments.cpp
+  ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_damage_atom.cpp
+  ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_fields_atom.cpp
+  ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_fragments.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/fix_pdem_contacts.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/pair_pdem_hertz_mindlin.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_adapt.cpp

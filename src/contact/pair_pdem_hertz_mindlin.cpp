@@ -5,7 +5,8 @@
 #include "contact/fix_pdem_contacts.h"
 #include "laws/hertz_mindlin.h"
 #include "pd/fix_pdem_bonds.h"
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_model.h"
+#include "pd/fix_pdem_bonds.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -270,8 +271,8 @@ void PairHertzMindlin::init_style()
   // Recording sphere contact forces is off unless a compute asks again in this run's init.
   want_sphere_force = false;
   pd_type.assign(atom->ntypes + 1, 0);
-  if (auto *pmb = dynamic_cast<PairPMB *>(force->pair_match("^pdem/pmb", 0, 0)))
-    for (int t = 1; t <= atom->ntypes; t++) pd_type[t] = pmb->is_pd_type(t);
+  if (const BondedModel *model = BondedModel::of(lmp))
+    for (int t = 1; t <= atom->ntypes; t++) pd_type[t] = model->is_pd_type(t);
 
   // Largest radius of each type, for the communication cutoff; every touching atom needs a
   // positive radius and mass (a zero radius never touches, a zero mass would divide by zero).
@@ -481,7 +482,7 @@ bool PairHertzMindlin::joined_by_intact_bond(int i, int j) const
 
 void PairHertzMindlin::setup()
 {
-  bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  bonds = FixBonds::find(modify);
   if (bonds) {
     bonds->record_breaks = true;
     bonds->breaks_since_look.clear();

@@ -4,7 +4,7 @@
 #include "common/global_restart.h"
 #include "common/parse.h"
 #include "contact/pair_pdem_hertz_mindlin.h"
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_model.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -80,7 +80,7 @@ void FixAdaptiveTimeStep::init()
 {
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix pdem/adapt does not support run_style respa");
-  pmb = dynamic_cast<PairPMB *>(force->pair_match("^pdem/pmb", 0));
+  pd_model = BondedModel::of(lmp);
   contact = dynamic_cast<PairHertzMindlin *>(force->pair_match("^pdem/hertz/mindlin", 0));
   // The deck's timestep is the ceiling unless given. Taken once: at a later run's start update->dt
   // is this fix's own last step, not the deck's.
@@ -151,7 +151,7 @@ void FixAdaptiveTimeStep::adapt()
   auto consider = [&](double dt, Limit which) {
     if (dt < wanted) wanted = dt, limit = which;
   };
-  if (pd_safety > 0.0 && pmb) consider(pd_safety * pmb->stable_time_step(), PD);
+  if (pd_safety > 0.0 && pd_model) consider(pd_safety * pd_model->stable_time_step(), PD);
   if (contact_steps > 0.0 && contact) consider(contact->contact_time_step(contact_steps), CONTACT);
   if (max_move > 0.0) consider(displacement_limit(), DISPLACEMENT);
   last_wanted = wanted;

@@ -8,7 +8,7 @@
 
 namespace PDEM {
 
-class PairPMB;
+class BondedModel;
 class PairHertzMindlin;
 
 class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
@@ -42,7 +42,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   double last_wanted = 0.0;        // the step the criteria asked for, before clamping
   LAMMPS_NS::bigint dtmin_hits = 0;
 
-  PairPMB *pmb = nullptr;
+  BondedModel *pd_model = nullptr;
   PairHertzMindlin *contact = nullptr;
 
   void adapt();

@@ -3,7 +3,6 @@
 
 #include "common/parse.h"
 #include "pd/fix_pdem_bonds.h"
-#include "pd/pair_pdem_pmb.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -298,7 +297,7 @@ void FixDamageOutput::write_snapshot()
   profile::Scope timer(profile::output);
   last_written = update->ntimestep;
   modify->clearstep_compute();
-  auto *bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  auto *bonds = FixBonds::find(modify);
   const int nlocal = atom->nlocal, nfields = static_cast<int>(fields.size());
   const int per_point = base_values + nfields;
   std::vector<std::vector<double>> extra;

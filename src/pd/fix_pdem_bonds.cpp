@@ -5,6 +5,7 @@
 #include "comm.h"
 #include "error.h"
 #include "memory.h"
+#include "modify.h"
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +22,8 @@ FixBonds::FixBonds(LAMMPS *lmp, int narg, char **arg) : FixPerAtomRecords(lmp, n
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
 }
+
+FixBonds *FixBonds::find(Modify *modify) { return dynamic_cast<FixBonds *>(modify->get_fix_by_id(fix_id)); }
 
 void FixBonds::set_arrays(int i)
 {

@@ -20,6 +20,11 @@ class FixBonds : public FixPerAtomRecords {
   FixBonds(LAMMPS_NS::LAMMPS *, int, char **);
   ~FixBonds() override;
 
+  // The one storage of a simulation: its fix ID, and the fix itself if it exists (computes, the
+  // output fix and the contact style read damage from it without knowing the bonded style).
+  static constexpr const char *fix_id = "PDEM_BONDS";
+  static FixBonds *find(LAMMPS_NS::Modify *modify);
+
   // Sizes the per-bond arrays once families are known; keeps any existing content.
   void set_width(int max_partners, bool with_plastic_set);
 

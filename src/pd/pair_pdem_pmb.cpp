@@ -49,13 +49,14 @@ PairPMB::PairPMB(LAMMPS *lmp) : Pair(lmp)
   nextra = 2;    // compute pair: bonds in lattice rows, and of those the ones in single precision
   pvector = new double[nextra];
   pvector[0] = pvector[1] = 0.0;
+  register_model(lmp);    // a second bonded style is refused in init_style()
 }
 
 PairPMB::~PairPMB()
 {
   delete[] pvector;
   // The bond storage outlives this style (it keeps the families for a later pair style).
-  if (auto *storage = dynamic_cast<FixBonds *>(modify->get_fix_by_id(bonds_fix_id)))
+  if (auto *storage = FixBonds::find(modify))
     storage->listed_state_saver = nullptr;
   if (allocated) {
     memory->destroy(setflag);
@@ -72,7 +73,7 @@ PairPMB::~PairPMB()
     memory->destroy(yield_stretch);
   }
   // The storage fix may already be gone (plugin unload, `unfix`); never touch a stale pointer.
-  if (modify && modify->get_fix_by_id(bonds_fix_id)) modify->delete_fix(bonds_fix_id);
+  if (modify && modify->get_fix_by_id(FixBonds::fix_id)) modify->delete_fix(FixBonds::fix_id);
 }
 
 void PairPMB::allocate()
@@ -299,11 +300,11 @@ void PairPMB::init_style()
   if (domain->dimension != 3)
     error->all(FLERR, "Pair style pdem/pmb is three-dimensional (micromodulus 12 E / (pi delta^4), families "
                       "in a sphere): 'dimension 2' is not supported");
-  // A second pdem/pmb (two sub-styles of one hybrid) would share the one bond storage fix.
-  // pair_match(..., nsub 0) finds this style unless a hybrid holds more than one of it.
-  if (!force->pair_match("pdem/pmb", 1, 0))
-    error->all(FLERR, "Pair style pdem/pmb may be used once per simulation: give all PD types to one "
-                      "pdem/pmb sub-style (an interface between types I J is a pair_coeff I J line)");
+  // A second bonded style (two sub-styles of one hybrid) would share the one bond storage fix.
+  if (BondedModel *model = register_model(lmp); model != this)
+    error->all(FLERR, "Pair style pdem/pmb may be used once per simulation, and not beside another bonded PD "
+                      "style ({}): give all PD types to one sub-style (an interface between types I J is a "
+                      "pair_coeff I J line)", model->style_name());
   any_plastic = false;
   any_alpha = false;
   max_crit_stretch = 0.0;
@@ -317,13 +318,13 @@ void PairPMB::init_style()
         max_crit_stretch = std::max(max_crit_stretch, crit_stretch[i][j]);
       }
 
-  bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(bonds_fix_id));
+  bonds = FixBonds::find(modify);
   if (!bonds && families_built)
     error->all(FLERR, "Pair pdem/pmb: its bond storage fix {} was deleted (unfix or plugin unload); the bond "
                       "families and their broken bonds are lost and cannot be rebuilt. Define the pair style "
-                      "anew to start from the current configuration", bonds_fix_id);
-  if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(bonds_fix_id) + " all PDEM/BONDS"));
-  if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", bonds_fix_id);
+                      "anew to start from the current configuration", FixBonds::fix_id);
+  if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(FixBonds::fix_id) + " all PDEM/BONDS"));
+  if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", FixBonds::fix_id);
   if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
   if (mixed_precision && any_plastic && comm->me == 0)
     error->warning(FLERR, "pair_style pdem/pmb: precision mixed has no effect with plastic bonds (yield): with "
@@ -1401,7 +1402,7 @@ void PairPMB::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (!bonds || !bonds->built)
-    error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", bonds_fix_id);
+    error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", FixBonds::fix_id);
   if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
   const bool list_may_change = list_stale || neighbor->ago == 0;    // the same on every rank
   bool refreshed = false;

@@ -5,6 +5,7 @@
 #define PDEM_PAIR_PMB_H
 
 #include "pair.h"
+#include "pd/bonded_model.h"
 #include "pd/pmb_rows.h"
 
 #include <cstdint>
@@ -15,7 +16,7 @@ namespace PDEM {
 
 class FixBonds;
 
-class PairPMB : public LAMMPS_NS::Pair {
+class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
  public:
   explicit PairPMB(LAMMPS_NS::LAMMPS *);
   ~PairPMB() override;
@@ -35,33 +36,20 @@ class PairPMB : public LAMMPS_NS::Pair {
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
 
-  FixBonds *bond_storage() const { return bonds; }
+  // BondedModel
+  const char *style_name() const override { return "pdem/pmb"; }
+  FixBonds *bond_storage() const override { return bonds; }
   // Silling-Askari stable step, min over all points of sqrt(2 m_i / sum_j c_ij beta V_i V_j / xi_ij)
   // over the intact bonds (collective). Recomputed only when bonds broke or were re-listed.
-  double stable_time_step();
+  double stable_time_step() override;
+  void for_each_intact_bond(const std::function<void(const BondView &)> &visit) const override;
+  double horizon_length() const override { return horizon; }
+  bool is_pd_type(int type) const override { return setflag && setflag[type][type]; }
+
   // Bonds broken on this rank since the run began (each counted once, by its owner).
   LAMMPS_NS::bigint bonds_broken() const { return nbroken; }
   // Bonds this rank evaluates per step (a bond between two local points counts once).
   LAMMPS_NS::bigint bonds_evaluated() const { return static_cast<LAMMPS_NS::bigint>(bond_list.size()); }
-
-  static constexpr const char *bonds_fix_id = "PDEM_BONDS";
-
-  // One intact bond as computes see it: i local, j local or ghost. A bond between two local points
-  // is visited once and stands for both ends (acts_on_j); a bond to a ghost is visited from its
-  // local end only.
-  struct BondView {
-    int i, j;
-    bool acts_on_j;
-    int slot_i;                 // position of j in i's family (FixBonds arrays)
-    double ref_length;          // xi
-    double weight_for_i;        // beta V_j: j's share of i's family volume
-    double weight_for_j;        // beta V_i
-    double force_per_length;    // force on i per unit of (x_j - x_i), N/m
-  };
-  // Every intact bond at the positions of the last force evaluation; nothing before the first run.
-  void for_each_intact_bond(const std::function<void(const BondView &)> &visit) const;
-  double horizon_length() const { return horizon; }
-  bool is_pd_type(int type) const { return setflag && setflag[type][type]; }
 
  private:
   // One intact bond as the force loop sees it; rebuilt when atoms migrate or are sorted.

@@ -10,9 +10,9 @@
 #include "fix/fix_pdem_adapt.h"
 #include "fix/fix_pdem_damage.h"
 #include "fix/fix_pdem_guard.h"
-#include "pd/compute_pdem_damage_atom.h"
-#include "pd/compute_pdem_fields_atom.h"
-#include "pd/compute_pdem_fragments.h"
+#include "analysis/compute_pdem_damage_atom.h"
+#include "analysis/compute_pdem_fields_atom.h"
+#include "analysis/compute_pdem_fragments.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/pair_pdem_pmb.h"
 

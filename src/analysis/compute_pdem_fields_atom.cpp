@@ -1,9 +1,10 @@
-#include "pd/compute_pdem_fields_atom.h"
+#include "analysis/compute_pdem_fields_atom.h"
 
 #include "contact/pair_pdem_hertz_mindlin.h"
 #include "laws/continuum.h"
 #include "pd/fix_pdem_bonds.h"
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_model.h"
+#include "pd/fix_pdem_bonds.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -87,8 +88,10 @@ ComputeFieldsAtom::~ComputeFieldsAtom()
 
 void ComputeFieldsAtom::init()
 {
-  pmb = dynamic_cast<PairPMB *>(force->pair_match("^pdem/pmb", 0, 0));
-  if (!pmb) error->all(FLERR, "compute pdem/fields/atom needs pair style pdem/pmb (alone or in pair hybrid)");
+  model = BondedModel::of(lmp);
+  if (!model)
+    error->all(FLERR, "compute pdem/fields/atom needs pair style pdem/pmb or another bonded PD style (alone or in pair "
+                      "hybrid)");
   if (!atom->x0) error->all(FLERR, "compute pdem/fields/atom needs reference positions x0 (atom style peri)");
   if (want_moments && domain->triclinic && (domain->xperiodic || domain->yperiodic || domain->zperiodic))
     error->all(FLERR, "compute pdem/fields/atom: F, strain and valid need an orthogonal box when it is periodic");
@@ -130,7 +133,7 @@ void ComputeFieldsAtom::compute_peratom()
   tagint mismatch[2] = {0, 0};
   double mismatch_lengths[2] = {0.0, 0.0};
   if (want_moments || want_stress)
-    pmb->for_each_intact_bond([&](const PairPMB::BondView &b) {
+    model->for_each_intact_bond([&](const BondedModel::BondView &b) {
       const laws::Vector3 y(x[b.j][0] - x[b.i][0], x[b.j][1] - x[b.i][1], x[b.j][2] - x[b.i][2]);
       if (want_moments) {
         // x0 of a ghost is its owner's, not shifted by a period: fold the reference bond back.
@@ -161,13 +164,13 @@ void ComputeFieldsAtom::compute_peratom()
       contact_pair->sphere_contact_force().size() >= 3 * static_cast<size_t>(nlocal))
     sphere_force = &contact_pair->sphere_contact_force();
 
-  auto *bonds = pmb->bond_storage();
+  auto *bonds = model->bond_storage();
   singular_here = 0;
   for (int i = 0; i < nlocal; i++) {
     double *out = row(i);
     for (int c = 0; c < ncols; c++) out[c] = 0.0;
     if (!(mask[i] & groupbit)) continue;
-    const bool pd_point = bonds && bonds->built && pmb->is_pd_type(atom->type[i]);
+    const bool pd_point = bonds && bonds->built && model->is_pd_type(atom->type[i]);
     laws::Tensor3 F = laws::Tensor3::Identity();
     bool valid = false;
     if (want_moments && pd_point) {

@@ -1,8 +1,8 @@
-#include "pd/compute_pdem_fragments.h"
+#include "analysis/compute_pdem_fragments.h"
 
 #include "common/parse.h"
 #include "pd/fix_pdem_bonds.h"
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_model.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -72,9 +72,9 @@ ComputeFragments::~ComputeFragments()
 
 void ComputeFragments::init()
 {
-  if (!force->pair_match("^pdem/pmb", 0))
-    error->all(FLERR, "compute pdem/fragments needs pair style pdem/pmb (alone or in pair hybrid): its intact "
-                      "bonds define the bodies");
+  if (!BondedModel::of(lmp))
+    error->all(FLERR, "compute pdem/fragments needs pair style pdem/pmb or another bonded PD style (alone or in "
+                      "pair hybrid): its intact bonds define the bodies");
   if (!atom->rmass_flag) error->all(FLERR, "compute pdem/fragments needs per-atom masses (atom style peri)");
   computed_step = -1;    // a new run may follow changes made at the same step (set, displace_atoms)
 }
@@ -124,12 +124,13 @@ void ComputeFragments::compute_local()
 void ComputeFragments::analyse()
 {
   if (computed_step == update->ntimestep) return;
-  Pair *pair = force->pair_match("^pdem/pmb", 0);
-  if (!pair)
-    error->all(FLERR, "compute pdem/fragments needs pair style pdem/pmb (alone or in pair hybrid)");
-  auto *bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  const BondedModel *model = BondedModel::of(lmp);
+  if (!model)
+    error->all(FLERR, "compute pdem/fragments needs pair style pdem/pmb or another bonded PD style (alone or in "
+                      "pair hybrid)");
+  auto *bonds = FixBonds::find(modify);
   if (!bonds || !bonds->built)
-    error->all(FLERR, "compute pdem/fragments: the PD bond families do not exist yet (pair pdem/pmb builds them "
+    error->all(FLERR, "compute pdem/fragments: the PD bond families do not exist yet (the bonded pair style builds them "
                       "at the start of the first run); invoke it during a run (thermo, dump) or after 'run 0'");
 
   // Between runs, commands that move atoms to other ranks (displace_atoms, delete_atoms) drop the
@@ -143,11 +144,11 @@ void ComputeFragments::analyse()
                         "e.g. by displace_atoms); invoke it during a run (thermo, dump) or after 'run 0'");
   }
 
-  // Counted: PD points (types of pair pdem/pmb) in the group; DEM spheres and others are not.
+  // Counted: PD points (types of the bonded style) in the group; DEM spheres and others are not.
   const int nall = atom->nlocal + atom->nghost;
   const int *mask = atom->mask, *type = atom->type;
   std::vector<char> counted(nall);
-  for (int i = 0; i < nall; i++) counted[i] = (mask[i] & groupbit) && pair->setflag[type[i]][type[i]];
+  for (int i = 0; i < nall; i++) counted[i] = (mask[i] & groupbit) && model->is_pd_type(type[i]);
 
   label_components(*bonds, counted);
   sum_bodies(*bonds, counted);

@@ -11,7 +11,7 @@
 
 namespace PDEM {
 
-class PairPMB;
+class BondedModel;
 class PairHertzMindlin;
 
 class ComputeFieldsAtom : public LAMMPS_NS::Compute {
@@ -31,7 +31,7 @@ class ComputeFieldsAtom : public LAMMPS_NS::Compute {
   std::vector<int> offset;    // first column of each value
   int ncols = 0;
   bool want_moments = false, want_stress = false, want_contact = false;
-  PairPMB *pmb = nullptr;
+  BondedModel *model = nullptr;
   PairHertzMindlin *contact_pair = nullptr;
   int nmax = 0;
   double **columns = nullptr;    // nmax x ncols (vector_atom aliases column 0 when ncols == 1)

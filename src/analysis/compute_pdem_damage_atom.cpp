@@ -1,8 +1,8 @@
-#include "pd/compute_pdem_damage_atom.h"
+#include "analysis/compute_pdem_damage_atom.h"
 #include "common/profile.h"
 
 #include "pd/fix_pdem_bonds.h"
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_model.h"
 
 #include "atom.h"
 #include "error.h"
@@ -26,8 +26,9 @@ ComputeDamageAtom::~ComputeDamageAtom() { memory->destroy(damage); }
 
 void ComputeDamageAtom::init()
 {
-  if (!force->pair_match("^pdem/pmb", 0))
-    error->all(FLERR, "Compute pdem/damage/atom needs pair style pdem/pmb (alone or in pair hybrid)");
+  if (!BondedModel::of(lmp))
+    error->all(FLERR, "Compute pdem/damage/atom needs pair style pdem/pmb or another bonded PD style (alone or "
+                      "in pair hybrid)");
 }
 
 void ComputeDamageAtom::compute_peratom()
@@ -41,7 +42,7 @@ void ComputeDamageAtom::compute_peratom()
     vector_atom = damage;
   }
   // Before the first run there are no families yet: report zero damage.
-  auto *bonds = dynamic_cast<FixBonds *>(modify->get_fix_by_id(PairPMB::bonds_fix_id));
+  auto *bonds = FixBonds::find(modify);
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
     damage[i] = (bonds && bonds->built && (mask[i] & groupbit)) ? bonds->damage(i) : 0.0;
