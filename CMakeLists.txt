@@ -53,6 +53,9 @@ set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/bonded_model.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_families.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_list.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_rows.cpp
   ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_damage_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_fields_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_fragments.cpp

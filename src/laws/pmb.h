@@ -1,7 +1,7 @@
 // Bond-based prototype micro-elastic brittle (PMB) peridynamics: the law of one bond.
 //
-// Pure functions, no LAMMPS. Notation and formulas: shared/docs/physics.md section 1
-// (Silling 2000; Silling & Askari 2005; Walayat et al. 2023, eq. 6 for the plastic bond).
+// Pure functions, no LAMMPS (Silling 2000, J. Mech. Phys. Solids 48:175; Silling & Askari 2005,
+// Comput. Struct. 83:1526; Walayat et al. 2023, eq. 6, for the plastic bond). Doc: doc/pair_pdem_pmb.md.
 // All quantities SI. A "bond" joins points i and j; xi = |X_j - X_i| is its reference length.
 #ifndef PDEM_LAWS_PMB_H
 #define PDEM_LAWS_PMB_H
@@ -85,7 +85,17 @@ inline double stable_time_step(double density, double stiffness_sum)
 
 inline double stretch(double length, double ref_length) { return (length - ref_length) / ref_length; }
 // The same with 1/xi precomputed (the force loop keeps it per bond to avoid a division).
-inline double stretch_from_inverse(double length, double inv_ref_length) { return length * inv_ref_length - 1.0; }
+template <class Real> inline Real stretch_from_inverse(Real length, Real inv_ref_length)
+{
+  return length * inv_ref_length - Real(1);
+}
+// The same without the cancellation of r/xi - 1 for a small deformation (single precision):
+// from grown = r^2 - xi^2 = 2 xi.eta + eta.eta formed from the displacement difference eta,
+// s = grown / (xi (r + xi)).
+template <class Real> inline Real stretch_from_growth(Real grown, Real inv_ref_length, Real length, Real ref_length)
+{
+  return grown * inv_ref_length / (length + ref_length);
+}
 
 // Elastic-perfectly-plastic bond (Walayat et al. 2023, eq. 6): the elastic part of the stretch,
 // s - s_p, is capped at +/- s_y; beyond it the permanent set s_p follows. Returns s - s_p.
@@ -103,22 +113,41 @@ inline double elastic_stretch_with_yield(double s, double yield_stretch, double 
   return elastic;
 }
 
-// Force magnitude on i along the unit vector from i to j: f = c s V_i V_j (a force, in N).
-// `bond_stiffness` = c * V_i * V_j * beta folds the constants of one bond together.
+// The bond law every PMB loop evaluates (the bond list, the lattice rows in double and single
+// precision, and the consumers' view of a bond), templated on the precision. Each bond keeps
+// k = c beta V_i V_j (the bond's stiffness, a force per unit stretch) folded with its length.
+
+// Force on i per unit of (x_j - x_i), in N/m: the bond force k s divided by the bond's length r.
+template <class Real> inline Real bond_force_per_length(Real bond_stiffness, Real elastic_stretch, Real length)
+{
+  return bond_stiffness * elastic_stretch / length;
+}
+
+// Force magnitude on i along the unit vector from i to j: f = c s V_i V_j beta (a force, in N).
 inline double bond_force(double bond_stiffness, double elastic_stretch)
 {
   return bond_stiffness * elastic_stretch;
 }
 
-// Strain energy stored in the bond: w = 1/2 c s^2 xi V_i V_j (shared equally by its two ends).
-// For a plastic bond this is the recoverable (elastic) part only.
-inline double bond_energy(double bond_stiffness, double elastic_stretch, double ref_length)
+// Strain energy stored in the bond: w = 1/2 k s^2 xi (shared equally by its two ends), from
+// `stiffness_length` = k xi, the product the loops keep per bond. For a plastic bond this is the
+// recoverable (elastic) part only.
+template <class Real> inline Real bond_energy(Real stiffness_length, Real elastic_stretch)
 {
-  return 0.5 * bond_stiffness * elastic_stretch * elastic_stretch * ref_length;
+  return Real(0.5) * stiffness_length * elastic_stretch * elastic_stretch;
 }
 
-// Breaking is decided on the total stretch: once s > s0 the bond is gone for ever.
-inline bool bond_breaks(double s, double critical_stretch) { return s > critical_stretch; }
+// Breaking is decided on the total stretch: once s > the limit the bond is gone for ever.
+template <class Real> inline bool bond_breaks(Real s, Real limit) { return s > limit; }
+
+// Compression raise of the critical stretch (Silling & Askari 2005, s0 = s00 - alpha s_min): a bond
+// of stretch s raises its ends' limits to at least -alpha s; a bond breaks when
+// s > s0 + min(raise_i, raise_j), the raises of the previous step.
+template <class Real> inline Real compression_raise(Real alpha, Real s) { return -alpha * s; }
+template <class Real> inline Real raised_limit(Real s0, Real raise_i, Real raise_j)
+{
+  return s0 + (raise_i < raise_j ? raise_i : raise_j);
+}
 
 }    // namespace laws
 }    // namespace PDEM

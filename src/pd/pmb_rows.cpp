@@ -1,5 +1,7 @@
 #include "pd/pmb_rows.h"
 
+#include "laws/pmb.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -58,30 +60,30 @@ template <class Real, bool WITH_ENERGY, bool ALPHA>
       rr = std::sqrt(dx * dx + dy * dy + dz * dz);
       // r^2 - xi^2 = 2 xi.eta + eta.eta, without the cancellation of the difference of squares.
       const Real grown = hx * (2 * ex + hx) + hy * (2 * ey + hy) + hz * (2 * ez + hz);
-      s = grown * inv / (rr + len);
+      s = laws::stretch_from_growth(grown, inv, rr, len);
     } else {
       dx = xj[t] - xi[t], dy = yj[t] - yi[t], dz = zj[t] - zi[t];
       rr = std::sqrt(dx * dx + dy * dy + dz * dz);
-      s = rr * inv - 1;
+      s = laws::stretch_from_inverse(rr, inv);
     }
     const Real was = intact[t];
     Real limit = s0;
     if (ALPHA) {
       // As the general loop: the raise counts the bond's stretch if it was intact, even if it breaks now.
       // Value selects, not std::max/min: those return references, which GCC does not vectorise.
-      const Real raise = was > 0 ? -alpha * s : -std::numeric_limits<Real>::infinity();
+      const Real raise = was > 0 ? laws::compression_raise(alpha, s) : -std::numeric_limits<Real>::infinity();
       const Real own = ra[t], partner = raise_next_j[t], ri = raise_i[t], rj = raise_j[t];
       ra[t] = own > raise ? own : raise;
       raise_next_j[t] = partner > raise ? partner : raise;
-      limit = s0 + (ri < rj ? ri : rj);
+      limit = laws::raised_limit(s0, ri, rj);
     }
-    const Real live = s > limit ? 0 : was;
+    const Real live = laws::bond_breaks(s, limit) ? 0 : was;
     intact[t] = live;
     lost += was - live;
     // A hole's partner is any point, possibly (fragments) at the same place: rr may be 0, and the
     // zero numerator over a positive floor keeps its force 0 (the floor changes no real bond).
-    const Real fr = live * (k_over_xi * s) / (rr > r_floor ? rr : r_floor);
-    if (WITH_ENERGY) sum_s2 += live * (s * s);
+    const Real fr = live * laws::bond_force_per_length(k_over_xi, s, rr > r_floor ? rr : r_floor);
+    if (WITH_ENERGY) sum_s2 += live * (s * s);    // laws::bond_energy with the offset's k xi factored out
     ax[t] += fr * dx;
     ay[t] += fr * dy;
     az[t] += fr * dz;

@@ -137,7 +137,7 @@ Result reference_sweep(const Scene &scene)
         }
         const double force = laws::bond_force(o.stiffness_length * o.inv_ref_length, s);
         for (int d = 0; d < 3; d++) out.f[d][a] += force * e[d] / len, out.f[d][b] -= force * e[d] / len;
-        out.energy += laws::bond_energy(o.stiffness_length * o.inv_ref_length, s, 1.0 / o.inv_ref_length);
+        out.energy += laws::bond_energy(o.stiffness_length, s);
       }
     }
   }
