@@ -1,8 +1,18 @@
-// A fix's global restart record in the LAMMPS layout: rank 0 writes its size in bytes, then the
-// values; Fix::restart(char *) gets the values back on every rank.
+// Restart records in the LAMMPS layout, written and read the same way by every style.
+//   Fixes: rank 0 writes the record's size in bytes, then the values; Fix::restart(char *) gets
+//   the values back on every rank.
+//   Pair styles: Pair::write_restart(FILE *) on rank 0, Pair::read_restart(FILE *) with the file
+//   open on rank 0 only. Each style's record starts with a layout tag, so that a file written with
+//   another layout stops with an error that names it instead of reading shifted values.
 #ifndef PDEM_GLOBAL_RESTART_H
 #define PDEM_GLOBAL_RESTART_H
 
+#include "comm.h"
+#include "error.h"
+#include "lammps.h"
+#include "utils.h"
+
+#include <cstdint>
 #include <cstdio>
 
 namespace PDEM {
@@ -13,6 +23,33 @@ inline void write_global_restart(int rank, FILE *fp, const double *values, int n
   const int size = n * static_cast<int>(sizeof(double));
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(values, sizeof(double), n, fp);
+}
+
+// n values read on rank 0 and given to every rank.
+template <class T> void read_on_rank0_and_share(LAMMPS_NS::LAMMPS *lmp, FILE *fp, T *values, int n)
+{
+  if (lmp->comm->me == 0) LAMMPS_NS::utils::sfread(FLERR, values, sizeof(T), n, fp, nullptr, lmp->error);
+  MPI_Bcast(values, static_cast<int>(n * sizeof(T)), MPI_BYTE, 0, lmp->world);
+}
+
+// A pair style's layout tag: "PD", a style number and the layout's version, one byte each.
+constexpr std::int32_t restart_layout_tag(int style, int version)
+{
+  return (0x50 << 24) | (0x44 << 16) | (style << 8) | version;
+}
+
+inline void write_restart_layout(FILE *fp, std::int32_t tag) { fwrite(&tag, sizeof(tag), 1, fp); }
+
+// Collective. Files written before the styles carried a tag begin with other data: they fail too.
+inline void read_restart_layout(LAMMPS_NS::LAMMPS *lmp, FILE *fp, std::int32_t expected, const char *style)
+{
+  std::int32_t found = 0;
+  read_on_rank0_and_share(lmp, fp, &found, 1);
+  if (found != expected)
+    lmp->error->all(FLERR, "pair {}: the restart file holds this style's settings in layout {:#x}, but this plugin "
+                           "reads layout {:#x} (a file written by another version of the plugin, or before layouts "
+                           "were tagged): continue it with the plugin that wrote it, or start the run from its deck",
+                    style, static_cast<std::uint32_t>(found), static_cast<std::uint32_t>(expected));
 }
 
 }    // namespace PDEM

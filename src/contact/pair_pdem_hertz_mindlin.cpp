@@ -2,6 +2,7 @@
 
 #include "common/parse.h"
 #include "common/profile.h"
+#include "common/global_restart.h"
 #include "contact/fix_pdem_contacts.h"
 #include "laws/hertz_mindlin.h"
 #include "pd/fix_pdem_bonds.h"
@@ -621,17 +622,24 @@ double PairHertzMindlin::contact_time_step(double steps)
   return dt;
 }
 
+namespace {
+// Version 1: the limit_damping flag, then per type E nu G and per type pair (I <= J) its setflag
+// and, if set, e psi psi_t mu rolling as given (NaN = not given).
+constexpr std::int32_t restart_layout = restart_layout_tag(2, 1);
+}    // namespace
+
 void PairHertzMindlin::write_restart_settings(FILE *fp)
 {
+  write_restart_layout(fp, restart_layout);
   int flag = limit_damping ? 1 : 0;
   fwrite(&flag, sizeof(int), 1, fp);
 }
 
 void PairHertzMindlin::read_restart_settings(FILE *fp)
 {
+  read_restart_layout(lmp, fp, restart_layout, "pdem/hertz/mindlin");
   int flag = 0;
-  if (comm->me == 0) utils::sfread(FLERR, &flag, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&flag, 1, MPI_INT, 0, world);
+  read_on_rank0_and_share(lmp, fp, &flag, 1);
   limit_damping = flag != 0;
 }
 
@@ -656,21 +664,17 @@ void PairHertzMindlin::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
   allocate();
-  const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++) {
     double t[3];
-    if (me == 0) utils::sfread(FLERR, t, sizeof(double), 3, fp, nullptr, error);
-    MPI_Bcast(t, 3, MPI_DOUBLE, 0, world);
+    read_on_rank0_and_share(lmp, fp, t, 3);
     youngs[i] = t[0], poisson[i] = t[1], shear[i] = t[2];
   }
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      read_on_rank0_and_share(lmp, fp, &setflag[i][j], 1);
       if (!setflag[i][j]) continue;
       double p[5];
-      if (me == 0) utils::sfread(FLERR, p, sizeof(double), 5, fp, nullptr, error);
-      MPI_Bcast(p, 5, MPI_DOUBLE, 0, world);
+      read_on_rank0_and_share(lmp, fp, p, 5);
       restitution_in[i][j] = p[0], damping_in[i][j] = p[1], tangential_damping_in[i][j] = p[2];
       friction_in[i][j] = p[3], rolling_in[i][j] = p[4];
     }

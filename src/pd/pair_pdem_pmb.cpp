@@ -1,5 +1,6 @@
 #include "pd/pair_pdem_pmb.h"
 
+#include "common/global_restart.h"
 #include "common/parse.h"
 #include "common/profile.h"
 #include "laws/pmb.h"
@@ -682,23 +683,27 @@ double PairPMB::stable_time_step()
   return dt;
 }
 
+namespace {
+// Version 1: the horizon, three flags, then per type its density and per type pair (I <= J) its
+// setflag and, if set, E s0 G0 yield alpha as given (NaN = not given).
+constexpr std::int32_t restart_layout = restart_layout_tag(1, 1);
+}    // namespace
+
 void PairPMB::write_restart_settings(FILE *fp)
 {
+  write_restart_layout(fp, restart_layout);
   fwrite(&horizon, sizeof(double), 1, fp);
-  // precision shares lattice_rows' word (bit 1), so files written before it existed read as double.
+  // precision shares lattice_rows' word (bit 1).
   int flags[3] = {partial_volume ? 1 : 0, surface_correction ? 1 : 0, (lattice_rows ? 1 : 0) | (mixed_precision ? 2 : 0)};
   fwrite(flags, sizeof(int), 3, fp);
 }
 
 void PairPMB::read_restart_settings(FILE *fp)
 {
+  read_restart_layout(lmp, fp, restart_layout, "pdem/pmb");
   int flags[3] = {1, 0, 1};
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &horizon, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, flags, sizeof(int), 3, fp, nullptr, error);
-  }
-  MPI_Bcast(&horizon, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(flags, 3, MPI_INT, 0, world);
+  read_on_rank0_and_share(lmp, fp, &horizon, 1);
+  read_on_rank0_and_share(lmp, fp, flags, 3);
   partial_volume = flags[0] != 0;
   surface_correction = flags[1] != 0;
   lattice_rows = (flags[2] & 1) != 0;
@@ -723,19 +728,13 @@ void PairPMB::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
   allocate();
-  const int me = comm->me;
-  for (int i = 1; i <= atom->ntypes; i++) {
-    if (me == 0) utils::sfread(FLERR, &density[i], sizeof(double), 1, fp, nullptr, error);
-    MPI_Bcast(&density[i], 1, MPI_DOUBLE, 0, world);
-  }
+  for (int i = 1; i <= atom->ntypes; i++) read_on_rank0_and_share(lmp, fp, &density[i], 1);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      read_on_rank0_and_share(lmp, fp, &setflag[i][j], 1);
       if (!setflag[i][j]) continue;
       double values[5];
-      if (me == 0) utils::sfread(FLERR, values, sizeof(double), 5, fp, nullptr, error);
-      MPI_Bcast(values, 5, MPI_DOUBLE, 0, world);
+      read_on_rank0_and_share(lmp, fp, values, 5);
       youngs_in[i][j] = values[0];
       crit_stretch_in[i][j] = values[1];
       fracture_energy_in[i][j] = values[2];

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace PDEM::test {
@@ -73,6 +75,33 @@ void expect_errors(const std::string &scene, const std::vector<ExpectedError> &c
     const std::string err = lmp.error_of(c.commands);
     EXPECT_NE(err.find(c.expected), std::string::npos) << "commands: " << c.commands << "\n got: " << err;
   }
+}
+
+std::string error_reading_another_layout(const std::string &scene, std::int32_t tag)
+{
+  const std::string file = scratch_path("layout.restart");
+  {
+    LammpsSession lmp;
+    lmp.run(scene + "\nrun 0\nwrite_restart " + file);
+  }
+  int rank = 0, found = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0) {
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string needle(reinterpret_cast<const char *>(&tag), sizeof(tag));
+    size_t at = std::string::npos;
+    for (size_t p = bytes.find(needle); p != std::string::npos; p = bytes.find(needle, p + 1)) found++, at = p;
+    if (found == 1) {
+      bytes[at] = static_cast<char>(bytes[at] ^ 0x7f);    // the version: the low byte (little-endian)
+      std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+    }
+  }
+  MPI_Bcast(&found, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (found != 1) return fmt::format("the layout tag occurs {} times in the restart file", found);
+  LammpsSession lmp;
+  return lmp.error_of("read_restart " + file);
 }
 
 double LammpsSession::thermo(const std::string &keyword) { return lammps_get_thermo(lmp, keyword.c_str()); }

@@ -93,6 +93,17 @@ TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
   EXPECT_NEAR(-got.v_out, got.v_in, 1e-4 * got.v_in);
 }
 
+// A restart file whose pdem/hertz/mindlin record has another layout version stops read_restart
+// with an error naming the layouts. The tag: "PD", style 2, version 1 (src/common/global_restart.h).
+TEST(PairHertzMindlin, RestartFileOfAnotherLayoutIsRefused)
+{
+  const std::string err = PDEM::test::error_reading_another_layout(
+      two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)), 0x50440201);
+  EXPECT_NE(err.find("pair pdem/hertz/mindlin: the restart file holds this style's settings in layout 0x5044027e"),
+            std::string::npos)
+      << err;
+}
+
 // A DEM sphere hitting a PD point (pair hybrid/overlay with pdem/pmb, atom style hybrid sphere peri):
 // the same two-body Hertz problem with the point's radius, mass and material. PD-PD contact is
 // off; the PD type's material is given on the 1 2 line (two values: type 1's, type 2's).

@@ -950,6 +950,21 @@ TEST(PairPMB, BadInputGivesClearErrors)
   }
 }
 
+// A restart file whose pdem/pmb record has another layout version (as one written by another
+// plugin version) stops read_restart with an error naming the layouts, instead of reading its
+// coefficients shifted. The tag: "PD", style 1, version 1 (src/common/global_restart.h).
+TEST(PairPMB, RestartFileOfAnotherLayoutIsRefused)
+{
+  const double dx = 0.001;
+  const std::string err = PDEM::test::error_reading_another_layout(
+      block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx), fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho)),
+      0x50440101);
+  EXPECT_NE(err.find("pair pdem/pmb: the restart file holds this style's settings in layout 0x5044017e, but this "
+                     "plugin reads layout 0x50440101"),
+            std::string::npos)
+      << err;
+}
+
 // The virial (pressure tensor) of a deformed block, from the global tally and from the per-atom
 // tally (compute stress/atom), against a brute-force sum over bonds in the test:
 // W_ab = -sum_bonds c s V^2 d_a d_b / |d|. Periodic, 6 x 6 x 6 points: the general list (f.r over
