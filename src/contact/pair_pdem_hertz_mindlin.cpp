@@ -2,6 +2,7 @@
 
 #include "common/parse.h"
 #include "common/profile.h"
+#include "common/dispatch.h"
 #include "common/global_restart.h"
 #include "contact/fix_pdem_contacts.h"
 #include "laws/hertz_mindlin.h"
@@ -453,24 +454,15 @@ void PairHertzMindlin::compute(int eflag, int vflag)
     sphere_force.assign(3 * static_cast<size_t>(atom->nlocal), 0.0);
     sphere_force_step = update->ntimestep;
   }
-  // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
-  using Kernel = void (PairHertzMindlin::*)(int, int);
-  static constexpr Kernel kernels[16] = {
-      &PairHertzMindlin::eval<false, false, false, false>, &PairHertzMindlin::eval<false, false, false, true>,
-      &PairHertzMindlin::eval<false, false, true, false>,  &PairHertzMindlin::eval<false, false, true, true>,
-      &PairHertzMindlin::eval<false, true, false, false>,  &PairHertzMindlin::eval<false, true, false, true>,
-      &PairHertzMindlin::eval<false, true, true, false>,   &PairHertzMindlin::eval<false, true, true, true>,
-      &PairHertzMindlin::eval<true, false, false, false>,  &PairHertzMindlin::eval<true, false, false, true>,
-      &PairHertzMindlin::eval<true, false, true, false>,   &PairHertzMindlin::eval<true, false, true, true>,
-      &PairHertzMindlin::eval<true, true, false, false>,   &PairHertzMindlin::eval<true, true, false, true>,
-      &PairHertzMindlin::eval<true, true, true, false>,    &PairHertzMindlin::eval<true, true, true, true>};
   {
     profile::Scope timer(profile::contact_candidates);
     refresh_candidates(update->setupflag != 0);
   }
   profile::Scope timer(profile::contact_pairs);
-  const int which = (any_damping ? 8 : 0) + (any_friction ? 4 : 0) + (any_rolling ? 2 : 0) + (limit_damping ? 0 : 1);
-  (this->*kernels[which])(ev && eflag_either, ev && vflag_either);
+  // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
+  with_flags([&](auto damp, auto friction, auto rolling, auto tensile) {
+    eval<damp(), friction(), rolling(), tensile()>(ev && eflag_either, ev && vflag_either);
+  }, any_damping, any_friction, any_rolling, !limit_damping);
 }
 
 // PD points joined by an intact bond interact through the bond, not by contact (i local).

@@ -1,5 +1,6 @@
 #include "pd/pair_pdem_pmb.h"
 
+#include "common/dispatch.h"
 #include "common/global_restart.h"
 #include "common/parse.h"
 #include "common/profile.h"
@@ -591,27 +592,17 @@ void PairPMB::compute(int eflag, int vflag)
   pvector[0] = rows_active ? static_cast<double>(row_bonds.nbonds) : 0.0;
   pvector[1] = mixed_precision ? pvector[0] : 0.0;
 
-  const int tally = (eflag_atom || vflag_atom) ? int(Tally::per_atom)
-      : (eflag_either || vflag_either)          ? int(Tally::global)
-                                                : int(Tally::none);
-  using Kernel = void (PairPMB::*)();
-  static constexpr Kernel kernels[3][4] = {
-      {&PairPMB::eval<int(Tally::none), false, false, false>, &PairPMB::eval<int(Tally::none), true, false, false>,
-       &PairPMB::eval<int(Tally::none), false, true, false>, &PairPMB::eval<int(Tally::none), true, true, false>},
-      {&PairPMB::eval<int(Tally::global), false, false, false>, &PairPMB::eval<int(Tally::global), true, false, false>,
-       &PairPMB::eval<int(Tally::global), false, true, false>, &PairPMB::eval<int(Tally::global), true, true, false>},
-      {&PairPMB::eval<int(Tally::per_atom), false, false, false>,
-       &PairPMB::eval<int(Tally::per_atom), true, false, false>,
-       &PairPMB::eval<int(Tally::per_atom), false, true, false>, &PairPMB::eval<int(Tally::per_atom), true, true, false>}};
-  // Rows are compiled only for elastic bonds (rows_active); per-atom tallies use the list.
-  static constexpr Kernel row_kernels[2][2] = {
-      {&PairPMB::eval<int(Tally::none), false, false, true>, &PairPMB::eval<int(Tally::none), false, true, true>},
-      {&PairPMB::eval<int(Tally::global), false, false, true>, &PairPMB::eval<int(Tally::global), false, true, true>}};
-  if (rows_active && tally != int(Tally::per_atom)) (this->*row_kernels[tally][any_alpha ? 1 : 0])();
-  else {
-    (this->*kernels[tally][(any_plastic ? 1 : 0) + (any_alpha ? 2 : 0)])();
-    rest_copies_stale = true;    // bonds may have broken in the list only
-  }
+  const bool per_atom = eflag_atom || vflag_atom, energy = per_atom || eflag_either || vflag_either;
+  // Rows hold elastic bonds only (rows_active); per-atom tallies use the list.
+  const bool rows = rows_active && !per_atom;
+  with_flags([this](auto with_energy, auto with_per_atom, auto plastic, auto alpha_raise, auto in_rows) {
+    constexpr int tally = with_per_atom() ? int(Tally::per_atom) : with_energy() ? int(Tally::global) : int(Tally::none);
+    // Combinations never selected (per-atom tallies imply energy; rows imply neither plastic bonds
+    // nor per-atom tallies) are not compiled.
+    if constexpr ((with_per_atom() && !with_energy()) || (in_rows() && (plastic() || with_per_atom()))) return;
+    else eval<tally, plastic(), alpha_raise(), in_rows()>();
+  }, energy, per_atom, any_plastic, any_alpha, rows);
+  if (!rows) rest_copies_stale = true;    // bonds may have broken in the list only
 }
 
 // The bond loop of eval() without its side effects: forces as the next evaluation at these positions
