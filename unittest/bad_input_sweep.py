@@ -8,13 +8,14 @@ LAMMPS stops with a non-zero exit, an "ERROR" line that contains the expected wo
 usage: bad_input_sweep.py [--build BUILD_DIR]
 """
 import argparse
-import os
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))     # the pdem package
+from pdem import runner  # noqa: E402
 
 PD = """units si
 atom_style hybrid sphere peri
@@ -148,15 +149,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=str(ROOT / "build"))
     args = ap.parse_args()
-    env = dict(os.environ, PDEM_BUILD_DIR=args.build)
+    env = {"PDEM_BUILD_DIR": args.build}
     passed = failed = 0
     with tempfile.TemporaryDirectory() as tmp:
         for name, deck, expected in CASES:
             path = Path(tmp) / "in.case"
             path.write_text(deck)
             try:
-                run = subprocess.run([str(ROOT / "tools" / "pdem-lmp"), "-in", str(path), "-log", "none"], cwd=tmp,
-                                     env=env, capture_output=True, text=True, timeout=60)
+                run = runner.run(path, cwd=tmp, env=env, timeout=60, check=False)
                 out = run.stdout + run.stderr
                 problems = []
                 if run.returncode == 0:

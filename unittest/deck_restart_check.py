@@ -19,29 +19,26 @@ failed to carry, a bond, a contact spring, an alpha raise, moves impacted points
 the unit tests of the styles measure 1e-7 m and more for each), damage exactly (a bond breaks in
 both runs or in neither).
 """
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-import h5py
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))     # the pdem package
+from pdem import runner  # noqa: E402
+from pdem.snapshots import iter_snapshots  # noqa: E402
 
 
 def run(deck, ranks, outdir, log, variables):
-    cmd = [str(ROOT / "tools" / "pdem-lmp"), "-np", str(ranks), "-in", deck, "-var", "outdir", str(outdir),
-           "-log", str(log), "-screen", "none", *variables]
-    out = subprocess.run(cmd, capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit(f"deck_restart_check: {' '.join(cmd)} failed:\n{out.stdout[-2000:]}{out.stderr[-2000:]}")
+    try:
+        runner.run(deck, ranks, [("outdir", outdir)], log=log, screen="none", args=variables)
+    except runner.RunError as err:
+        sys.exit(f"deck_restart_check: {err}")
 
 
 def snapshots(path):
-    with h5py.File(path, "r") as h5:
-        return {name: (h5[name].attrs["time"], h5[name]["id"][:], h5[name]["x"][:], h5[name]["damage"][:])
-                for name in h5 if name.startswith("step_")}
+    return {s["name"]: (s["time"], s["id"], s["x"], s["damage"]) for s in iter_snapshots(path, "all", ("id", "x", "damage"))}
 
 
 def main():

@@ -5,6 +5,7 @@ compare.py reads the logs of a run continued from restart files. Independent of 
 
 usage: test_cone_crack_tool.py [-v]     (needs numpy, h5py, matplotlib)
 """
+import importlib.util
 import json
 import subprocess
 import sys
@@ -12,29 +13,28 @@ import tempfile
 import unittest
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 TOOL = Path(__file__).resolve().parent.parent / "tools" / "pdem_cone_crack.py"
 sys.path.insert(0, str(TOOL.parent))
-import pdem_cone_crack as cone  # noqa: E402
+from pdem import cone  # noqa: E402
+from pdem.lattice import lattice_spacing  # noqa: E402
+from pdem.snapshots import write_snapshot  # noqa: E402
 
 
 def write_fix_file(path, snapshots):
     """snapshots: list of (step, time, x0, damage); layout of fix pdem/damage."""
-    with h5py.File(path, "w") as h5:
-        for step, time, x0, dmg in snapshots:
-            g = h5.create_group(f"step_{step:012d}")
-            g.attrs["step"] = step
-            g.attrs["time"] = time
-            n = len(dmg)
-            g["id"] = np.arange(1, n + 1, dtype=np.int64)
-            g["type"] = np.ones(n, dtype=np.int64)
-            g["x0"] = x0
-            g["x"] = x0
-            g["u"] = np.zeros_like(x0)
-            g["v"] = np.zeros_like(x0)
-            g["damage"] = dmg
+    for step, time, x0, dmg in snapshots:
+        write_snapshot(path, step, time, x0, dmg)
+
+
+def brittle_compare():
+    """examples/brittle-cylinder/compare.py as a module (an example script, not on sys.path)."""
+    spec = importlib.util.spec_from_file_location(
+        "brittle_compare", TOOL.parent.parent / "examples" / "brittle-cylinder" / "compare.py")
+    compare = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(compare)
+    return compare
 
 
 def run_tool(*args):
@@ -104,7 +104,7 @@ class ConeGeometry(unittest.TestCase):
 
     def test_lattice_spacing(self):
         x0, _, truth = cone.synthetic_cone(dx=7.5e-4)
-        self.assertAlmostEqual(cone.lattice_spacing(x0), 7.5e-4, delta=1e-15)
+        self.assertAlmostEqual(lattice_spacing(x0), 7.5e-4, delta=1e-15)
 
 
 class CommandLine(unittest.TestCase):
@@ -177,11 +177,7 @@ class BrittleCompareLogs(unittest.TestCase):
         path.write_text("\n".join(lines) + "\n")
 
     def test_continuation_rows_replace_the_repeated_ones(self):
-        import importlib.util
-        spec = importlib.util.spec_from_file_location(
-            "brittle_compare", TOOL.parent.parent / "examples" / "brittle-cylinder" / "compare.py")
-        compare = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(compare)
+        compare = brittle_compare()
         with tempfile.TemporaryDirectory() as tmp:
             log = Path(tmp) / "log.lammps"
             self.log(log, [(0, 0.0), (1, 1.0), (2, 2.0), (3, 3.0), (4, 4.0), (5, 5.0)])
@@ -201,11 +197,7 @@ class BrittleCompareMirrorPlanes(unittest.TestCase):
     threshold) on y = 0; damage 0.9 in the near half (not counted)."""
 
     def test_counts(self):
-        import importlib.util
-        spec = importlib.util.spec_from_file_location(
-            "brittle_compare_planes", TOOL.parent.parent / "examples" / "brittle-cylinder" / "compare.py")
-        compare = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(compare)
+        compare = brittle_compare()
         g = np.arange(-4, 5, dtype=float)
         x0 = np.array([(x, y, z) for z in range(9) for y in g for x in g])
         dmg = np.zeros(len(x0))

@@ -23,12 +23,13 @@ import tempfile
 import unittest
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 TOOLS = Path(__file__).resolve().parents[1] / "tools"
 sys.path.insert(0, str(TOOLS))
-import pdem_damage_extent as tool  # noqa: E402
+from pdem import extent as tool  # noqa: E402
+from pdem.lattice import lattice_spacing  # noqa: E402
+from pdem.snapshots import read_snapshot, write_snapshot  # noqa: E402
 
 DX = 1e-3
 RHO = [1400.0, 1100.0, 1120.0, 1120.0]
@@ -46,19 +47,8 @@ def synthetic(path, threshold_ring=0.4):
     damage[(dist > 4.6 * DX) & (dist <= 6.0 * DX)] = threshold_ring
     blob = (layer == 0) & (x0[:, 0] > 7 * DX) & (np.abs(x0[:, 1]) < 2 * DX)
     damage[blob] = 1.0
-    n = len(x0)
-    with h5py.File(path, "w") as h5:
-        for step, scale in ((0, 0.0), (100, 1.0)):
-            grp = h5.create_group(f"step_{step:012d}")
-            grp.attrs["step"] = step
-            grp.attrs["time"] = step * 1e-8
-            grp["id"] = np.arange(1, n + 1, dtype=np.int64)
-            grp["type"] = types.astype(np.int64)
-            grp["x0"] = x0
-            grp["x"] = x0 + scale * 1e-5
-            grp["u"] = np.zeros_like(x0) + scale * 1e-5
-            grp["v"] = np.zeros_like(x0)
-            grp["damage"] = damage * scale
+    for step, scale in ((0, 0.0), (100, 1.0)):
+        write_snapshot(path, step, step * 1e-8, x0, damage * scale, type=types.astype(np.int64), x=x0 + scale * 1e-5)
     return x0, types, damage, blob, dist
 
 
@@ -87,7 +77,7 @@ class DamageExtent(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.file = Path(cls.tmp.name) / "synthetic.h5"
         cls.x0, cls.types, cls.damage, cls.blob, cls.dist = synthetic(cls.file)
-        cls.snap = tool.load_snapshot(cls.file)
+        cls.snap = read_snapshot(cls.file)
 
     @classmethod
     def tearDownClass(cls):
@@ -95,8 +85,8 @@ class DamageExtent(unittest.TestCase):
 
     def test_last_snapshot_and_spacing(self):
         self.assertEqual(self.snap["step"], 100)
-        self.assertAlmostEqual(tool.lattice_spacing(self.snap["x0"]), DX, places=12)
-        first = tool.load_snapshot(self.file, 0)
+        self.assertAlmostEqual(lattice_spacing(self.snap["x0"]), DX, places=12)
+        first = read_snapshot(self.file, 0)
         self.assertEqual(tool.measure(first)["damaged"], 0)
         self.assertEqual(tool.measure(first)["depth"], 0.0)
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -30,7 +31,7 @@ void FixBonds::set_arrays(int i)
   npartner[i] = 0;
   owner[i] = 0;
   family_volume[i] = broken_volume[i] = 0.0;
-  raise_used[i] = HUGE_VAL;
+  for (auto &c : point_columns) c.values[i] = c.initial;
 }
 
 FixBonds::~FixBonds()
@@ -40,10 +41,10 @@ FixBonds::~FixBonds()
   memory->destroy(partner);
   memory->destroy(ref_length);
   memory->destroy(broken);
-  memory->destroy(plastic_set);
   memory->destroy(family_volume);
   memory->destroy(broken_volume);
-  memory->destroy(raise_used);
+  for (auto &c : point_columns) memory->destroy(c.values);
+  for (auto &c : bond_columns) memory->destroy(c.values);
 }
 
 void FixBonds::grow_bond_arrays(int nrows)
@@ -52,7 +53,7 @@ void FixBonds::grow_bond_arrays(int nrows)
   memory->grow(partner, nrows, max_partners, "pdem/bonds:partner");
   memory->grow(ref_length, nrows, max_partners, "pdem/bonds:ref_length");
   memory->grow(broken, nrows, max_partners, "pdem/bonds:broken");
-  if (has_plastic_set) memory->grow(plastic_set, nrows, max_partners, "pdem/bonds:plastic_set");
+  for (auto &c : bond_columns) memory->grow(c.values, nrows, max_partners, ("pdem/bonds:" + c.name).c_str());
 }
 
 void FixBonds::grow_arrays(int nmax)
@@ -61,41 +62,67 @@ void FixBonds::grow_arrays(int nmax)
   memory->grow(owner, nmax, "pdem/bonds:owner");
   memory->grow(family_volume, nmax, "pdem/bonds:family_volume");
   memory->grow(broken_volume, nmax, "pdem/bonds:broken_volume");
-  memory->grow(raise_used, nmax, "pdem/bonds:raise_used");
+  for (auto &c : point_columns) memory->grow(c.values, nmax, ("pdem/bonds:" + c.name).c_str());
   nmax_local = nmax;
   grow_bond_arrays(nmax);
 }
 
-void FixBonds::set_width(int width, bool with_plastic_set)
+void FixBonds::set_width(int width)
 {
-  if (width <= max_partners && with_plastic_set == has_plastic_set) return;
+  if (width <= max_partners) return;
   // Row-major 2D arrays: copy through temporaries so existing families survive a widening.
   const int nrows = nmax_local, old_width = max_partners;
-  const bool had_plastic = has_plastic_set;
   tagint **old_partner = partner;
-  double **old_ref = ref_length, **old_plastic = plastic_set;
+  double **old_ref = ref_length;
   unsigned char **old_broken = broken;
-  partner = nullptr, ref_length = nullptr, plastic_set = nullptr, broken = nullptr;
+  std::vector<double **> old_columns;
+  for (auto &c : bond_columns) old_columns.push_back(c.values), c.values = nullptr;
+  partner = nullptr, ref_length = nullptr, broken = nullptr;
 
-  max_partners = std::max(width, old_width);
-  has_plastic_set = with_plastic_set || had_plastic;
+  max_partners = width;
   grow_bond_arrays(nrows);
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    for (int p = 0; p < npartner[i]; p++) {
-      partner[i][p] = old_partner[i][p];
-      ref_length[i][p] = old_ref[i][p];
-      broken[i][p] = old_broken[i][p];
-      if (has_plastic_set) plastic_set[i][p] = had_plastic ? old_plastic[i][p] : 0.0;
-    }
+  for (int i = 0; i < (old_width > 0 ? atom->nlocal : 0); i++) {    // no arrays before the first width
+    std::copy_n(old_partner[i], npartner[i], partner[i]);
+    std::copy_n(old_ref[i], npartner[i], ref_length[i]);
+    std::copy_n(old_broken[i], npartner[i], broken[i]);
+    for (size_t c = 0; c < bond_columns.size(); c++) std::copy_n(old_columns[c][i], npartner[i], bond_columns[c].values[i]);
   }
-  if (old_width == 0 && nlocal > 0 && has_plastic_set)
-    for (int i = 0; i < nlocal; i++) std::fill_n(plastic_set[i], max_partners, 0.0);
   memory->destroy(old_partner);
   memory->destroy(old_ref);
   memory->destroy(old_broken);
-  memory->destroy(old_plastic);
+  for (double **old : old_columns) memory->destroy(old);
   maxexchange = values_per_atom(max_partners);
+}
+
+int FixBonds::point_column(const std::string &name, double initial)
+{
+  for (size_t c = 0; c < point_columns.size(); c++)
+    if (point_columns[c].name == name) return static_cast<int>(c);
+  point_columns.push_back({name, initial, nullptr});
+  auto &column = point_columns.back();
+  memory->grow(column.values, nmax_local, ("pdem/bonds:" + name).c_str());
+  std::fill_n(column.values, nmax_local, initial);
+  maxexchange = values_per_atom(max_partners);
+  return static_cast<int>(point_columns.size()) - 1;
+}
+
+int FixBonds::bond_column(const std::string &name, double initial)
+{
+  for (size_t c = 0; c < bond_columns.size(); c++)
+    if (bond_columns[c].name == name) return static_cast<int>(c);
+  bond_columns.push_back({name, initial, nullptr});
+  auto &column = bond_columns.back();
+  if (max_partners > 0) {
+    memory->grow(column.values, nmax_local, max_partners, ("pdem/bonds:" + name).c_str());
+    for (int i = 0; i < nmax_local; i++) std::fill_n(column.values[i], max_partners, initial);
+  }
+  maxexchange = values_per_atom(max_partners);
+  return static_cast<int>(bond_columns.size()) - 1;
+}
+
+void FixBonds::reset_bond_state(int i, int p)
+{
+  for (auto &c : bond_columns) c.values[i][p] = c.initial;
 }
 
 void FixBonds::copy_arrays(int i, int j, int)
@@ -104,17 +131,17 @@ void FixBonds::copy_arrays(int i, int j, int)
   owner[j] = owner[i];
   family_volume[j] = family_volume[i];
   broken_volume[j] = broken_volume[i];
-  raise_used[j] = raise_used[i];
+  for (auto &c : point_columns) c.values[j] = c.values[i];
   const int n = npartner[i];
   if (n == 0) return;
   std::memcpy(partner[j], partner[i], n * sizeof(tagint));
   std::memcpy(ref_length[j], ref_length[i], n * sizeof(double));
   std::memcpy(broken[j], broken[i], n * sizeof(unsigned char));
-  if (has_plastic_set) std::memcpy(plastic_set[j], plastic_set[i], n * sizeof(double));
+  for (auto &c : bond_columns) std::memcpy(c.values[j], c.values[i], n * sizeof(double));
 }
 
-// One atom's family as doubles: n, owner ID, family volume, broken volume, raise used, then per bond
-// (partner ID, reference length, broken flag[, plastic set]).
+// One atom's family as doubles: n, owner ID, family volume, broken volume, its point columns, then
+// per bond (partner ID, reference length, broken flag, its bond columns).
 int FixBonds::pack_exchange(int i, double *buf)
 {
   save_listed_state();    // the first atom to leave: the list's indices are still those of the atoms
@@ -124,12 +151,12 @@ int FixBonds::pack_exchange(int i, double *buf)
   buf[m++] = ubuf(owner[i]).d;
   buf[m++] = family_volume[i];
   buf[m++] = broken_volume[i];
-  buf[m++] = raise_used[i];
+  for (const auto &c : point_columns) buf[m++] = c.values[i];
   for (int p = 0; p < n; p++) {
     buf[m++] = ubuf(partner[i][p]).d;
     buf[m++] = ref_length[i][p];
     buf[m++] = broken[i][p];
-    if (has_plastic_set) buf[m++] = plastic_set[i][p];
+    for (const auto &c : bond_columns) buf[m++] = c.values[i][p];
   }
   return m;
 }
@@ -143,12 +170,12 @@ int FixBonds::unpack_exchange(int i, double *buf)
   owner[i] = (tagint) ubuf(buf[m++]).i;
   family_volume[i] = buf[m++];
   broken_volume[i] = buf[m++];
-  raise_used[i] = buf[m++];
+  for (auto &c : point_columns) c.values[i] = buf[m++];
   for (int p = 0; p < n; p++) {
     partner[i][p] = (tagint) ubuf(buf[m++]).i;
     ref_length[i][p] = buf[m++];
     broken[i][p] = static_cast<unsigned char>(buf[m++]);
-    if (has_plastic_set) plastic_set[i][p] = buf[m++];
+    for (auto &c : bond_columns) c.values[i][p] = buf[m++];
   }
   return m;
 }
@@ -165,18 +192,54 @@ int FixBonds::setmask()
       LAMMPS_NS::FixConst::POST_RUN;
 }
 
+namespace {
+// Global record, version 1: the tag, built, width, the number of point and of bond columns, then
+// per column its initial value, the length of its name and the name's characters.
+constexpr double restart_layout = restart_layout_tag(3, 1);
+}    // namespace
+
 void FixBonds::write_restart(FILE *fp)
 {
   save_listed_state();    // called on every rank, before the per-atom records are packed
-  const double state[3] = {built ? 1.0 : 0.0, (double) max_partners, has_plastic_set ? 1.0 : 0.0};
-  write_global(fp, state, 3);
+  std::vector<double> state = {restart_layout, built ? 1.0 : 0.0, static_cast<double>(max_partners),
+                               static_cast<double>(point_columns.size()), static_cast<double>(bond_columns.size())};
+  auto add = [&](const std::string &name, double initial) {
+    state.push_back(initial);
+    state.push_back(static_cast<double>(name.size()));
+    for (const char ch : name) state.push_back(static_cast<double>(ch));
+  };
+  for (const auto &c : point_columns) add(c.name, c.initial);
+  for (const auto &c : bond_columns) add(c.name, c.initial);
+  write_global(fp, state.data(), static_cast<int>(state.size()));
 }
 
 void FixBonds::restart(char *buf)
 {
-  auto *list = reinterpret_cast<double *>(buf);
-  set_width(static_cast<int>(list[1]), list[2] != 0.0);
-  built = list[0] != 0.0;
+  const auto *list = reinterpret_cast<const double *>(buf);
+  if (list[0] != restart_layout)
+    error->all(FLERR, "fix {}: the restart file holds the bond families in another layout ({:#x}, this plugin "
+                      "reads {:#x}): it was written by another version of PDEM; start the run from its deck",
+               style, static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(restart_layout));
+  built = list[1] != 0.0;
+  set_width(static_cast<int>(list[2]));
+  const int npoint = static_cast<int>(list[3]), nbond = static_cast<int>(list[4]);
+  int m = 5;
+  auto next = [&](std::string &name) {
+    const double initial = list[m++];
+    const int length = static_cast<int>(list[m++]);
+    name.clear();
+    for (int k = 0; k < length; k++) name.push_back(static_cast<char>(list[m++]));
+    return initial;
+  };
+  std::string name;
+  for (int c = 0; c < npoint; c++) {
+    const double initial = next(name);
+    point_column(name, initial);
+  }
+  for (int c = 0; c < nbond; c++) {
+    const double initial = next(name);
+    bond_column(name, initial);
+  }
   restored = true;
 }
 
@@ -195,8 +258,9 @@ double FixBonds::memory_usage() { return bytes_for_points(nmax_local); }
 double FixBonds::bytes_for_points(int npoints) const
 {
   const double per_bond = sizeof(tagint) + sizeof(double) + sizeof(unsigned char) +
-      (has_plastic_set ? sizeof(double) : 0.0);
-  return (double) npoints * (sizeof(int) + sizeof(tagint) + 3.0 * sizeof(double) + max_partners * per_bond);
+      static_cast<double>(bond_columns.size() * sizeof(double));
+  const double per_point = sizeof(int) + sizeof(tagint) + (2.0 + static_cast<double>(point_columns.size())) * sizeof(double);
+  return (double) npoints * (per_point + max_partners * per_bond);
 }
 
 }    // namespace PDEM

@@ -10,6 +10,7 @@
 #include "common/fix_peratom_records.h"
 
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -26,7 +27,18 @@ class FixBonds : public FixPerAtomRecords {
   static FixBonds *find(LAMMPS_NS::Modify *modify);
 
   // Sizes the per-bond arrays once families are known; keeps any existing content.
-  void set_width(int max_partners, bool with_plastic_set);
+  void set_width(int max_partners);
+
+  // State of a bond law declared by name: one double per point, or per bond, grown, copied,
+  // migrated and restarted with the families, so that a law adds state without touching this
+  // class. Declaring a column again returns the same column; one read from a restart file exists
+  // before its style declares it (its values are the file's). `initial` fills new points and bonds.
+  int point_column(const std::string &name, double initial);
+  int bond_column(const std::string &name, double initial);
+  double *point_values(int column) const { return point_columns[column].values; }
+  double **bond_values(int column) const { return bond_columns[column].values; }
+  // A new family's bond p of point i: every bond column back to its initial value.
+  void reset_bond_state(int i, int p);
 
   // Hooks for state pair pdem/pmb keeps in its own bond list during a run (plastic sets): saved
   // here before atoms move between ranks or are re-sorted (pre-exchange, and the first atom packed
@@ -62,17 +74,14 @@ class FixBonds : public FixPerAtomRecords {
 
   bool built = false;        // families exist (built at the first run, or read from a restart)
   int max_partners = 0;      // width of the per-bond arrays, the same on every rank
-  bool has_plastic_set = false;
 
   int *npartner = nullptr;                   // family size of each atom
   LAMMPS_NS::tagint *owner = nullptr;        // the atom's ID when its family was built (IDs must not change)
   LAMMPS_NS::tagint **partner = nullptr;     // partner atom IDs, ascending
   double **ref_length = nullptr;             // |X_j - X_i| in the reference configuration
   unsigned char **broken = nullptr;          // 1 once the bond has broken (never heals)
-  double **plastic_set = nullptr;            // permanent stretch s_p (plastic bonds only)
   double *family_volume = nullptr;           // sum of beta V_j over the initial family
   double *broken_volume = nullptr;           // the part of it whose bonds have broken
-  double *raise_used = nullptr;              // alpha: the critical-stretch raise the last evaluation used
   bool restored = false;                     // read from a restart file, not evaluated since
 
   // Bonds broken since a contact style last looked, as (local point, local or ghost partner):
@@ -88,8 +97,18 @@ class FixBonds : public FixPerAtomRecords {
   {
     if (listed_state_saver) listed_state_saver(run_end);
   }
+  template <class Values> struct Column {
+    std::string name;
+    double initial;
+    Values values;
+  };
+  std::vector<Column<double *>> point_columns;
+  std::vector<Column<double **>> bond_columns;
   void grow_bond_arrays(int nrows);
-  int values_per_atom(int n) const { return 5 + n * (has_plastic_set ? 4 : 3); }
+  int values_per_atom(int n) const
+  {
+    return 4 + static_cast<int>(point_columns.size()) + n * (3 + static_cast<int>(bond_columns.size()));
+  }
 };
 
 }    // namespace PDEM

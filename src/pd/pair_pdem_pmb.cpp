@@ -316,7 +316,9 @@ void PairPMB::init_style()
                       "anew to start from the current configuration", FixBonds::fix_id);
   if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(FixBonds::fix_id) + " all PDEM/BONDS"));
   if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", FixBonds::fix_id);
-  if (any_plastic && !bonds->has_plastic_set) bonds->set_width(bonds->max_partners, true);
+  // The law's state in the family storage: the permanent set of plastic bonds, and alpha's raise.
+  plastic_column = any_plastic ? bonds->bond_column("plastic_set", 0.0) : -1;
+  raise_column = any_alpha ? bonds->point_column("raise_used", HUGE_VAL) : -1;
   if (mixed_precision && any_plastic && comm->me == 0)
     error->warning(FLERR, "pair_style pdem/pmb: precision mixed has no effect with plastic bonds (yield): with "
                           "them no bond is evaluated in lattice rows");
@@ -406,7 +408,8 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   double *const point_s0 = atom->s0;
   if (ALPHA) {
     s0_next.assign(nlocal, -HUGE_VAL);
-    for (int i = 0; i < nlocal; i++) bonds->raise_used[i] = point_s0[i];
+    double *raise_used = bonds->point_values(raise_column);
+    for (int i = 0; i < nlocal; i++) raise_used[i] = point_s0[i];
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
@@ -559,7 +562,7 @@ void PairPMB::raises_for_setup()
   };
   setup_raise.assign(point_s0, point_s0 + nall);
   for (int i = 0; i < nlocal; i++)
-    if (unmoved(i)) setup_raise[i] = std::max(point_s0[i], bonds->raise_used[i]);
+    if (unmoved(i)) setup_raise[i] = std::max(point_s0[i], bonds->point_values(raise_column)[i]);
   comm_forward = 1;
   forward_values = &setup_raise;
   comm->forward_comm(this);

@@ -78,6 +78,7 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   // Derived per type pair in init_one().
   double **micromodulus = nullptr, **crit_stretch = nullptr, **yield_stretch = nullptr, **alpha = nullptr;
   bool any_plastic = false, any_alpha = false;
+  int plastic_column = -1, raise_column = -1;    // their state in FixBonds (bond and point columns)
   std::vector<double> s0_next;    // per local point: next step's compression raise (alpha only)
   // alpha: positions of the local points at the last evaluation, to tell a setup evaluation that
   // repeats it (nothing moved) from one at a new state; see raises_for_setup().

@@ -131,7 +131,7 @@ void PairPMB::build_families()
                           "spacing, or are they isolated?", lonely, pd_points, horizon, dx_max);
   if (width >= ghost_slot)
     error->all(FLERR, "Pair pdem/pmb: a family of {} bonds is too large (horizon / spacing too big)", width);
-  bonds->set_width(std::max(width, 1), any_plastic);
+  bonds->set_width(std::max(width, 1));
 
   for (int i = 0; i < nlocal; i++) {
     const auto &fam = family[i];
@@ -143,7 +143,7 @@ void PairPMB::build_families()
       bonds->partner[i][p] = fam[p].first;
       bonds->ref_length[i][p] = fam[p].second;
       bonds->broken[i][p] = 0;
-      if (bonds->has_plastic_set) bonds->plastic_set[i][p] = 0.0;
+      bonds->reset_bond_state(i, p);
     }
   }
   for (int i = 0; i < nlocal; i++) bonds->family_volume[i] = family_volume_here[i];

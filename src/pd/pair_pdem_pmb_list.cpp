@@ -104,7 +104,7 @@ void PairPMB::compile_bond_list()
       if (j >= nlocal) ghost_listed.emplace_back(i, static_cast<int>(bond_list.size()));
       set_constants(i, p, j, bond);
       bond_list.push_back(bond);
-      if (any_plastic) listed_plastic_set.push_back(bonds->plastic_set[i][p]);
+      if (any_plastic) listed_plastic_set.push_back(bonds->bond_values(plastic_column)[i][p]);
     }
   }
   first_bond[nlocal] = static_cast<int>(bond_list.size());
@@ -178,7 +178,7 @@ void PairPMB::save_plastic_sets()
         if (it != where.end()) now[k] = it->second;
       }
   }
-  double **plastic_set = bonds->plastic_set;
+  double **plastic_set = bonds->bond_values(plastic_column);
   for (int i = 0; i < nlisted; i++)
     for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
       const ListedBond &bond = bond_list[b];

@@ -77,7 +77,7 @@ void expect_errors(const std::string &scene, const std::vector<ExpectedError> &c
   }
 }
 
-std::string error_reading_another_layout(const std::string &scene, std::int32_t tag)
+std::string error_reading_another_layout(const std::string &scene, const std::string &needle)
 {
   const std::string file = scratch_path("layout.restart");
   {
@@ -90,18 +90,17 @@ std::string error_reading_another_layout(const std::string &scene, std::int32_t 
     std::ifstream in(file, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     in.close();
-    const std::string needle(reinterpret_cast<const char *>(&tag), sizeof(tag));
     size_t at = std::string::npos;
     for (size_t p = bytes.find(needle); p != std::string::npos; p = bytes.find(needle, p + 1)) found++, at = p;
     if (found == 1) {
-      bytes[at] = static_cast<char>(bytes[at] ^ 0x7f);    // the version: the low byte (little-endian)
+      bytes[at] = static_cast<char>(bytes[at] ^ 0x7f);    // the lowest byte (little-endian): the version
       std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
     }
   }
   MPI_Bcast(&found, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (found != 1) return fmt::format("the layout tag occurs {} times in the restart file", found);
   LammpsSession lmp;
-  return lmp.error_of("read_restart " + file);
+  return lmp.error_of("read_restart " + file + "\nrun 0");    // the bond storage reads its record at the run
 }
 
 double LammpsSession::thermo(const std::string &keyword) { return lammps_get_thermo(lmp, keyword.c_str()); }

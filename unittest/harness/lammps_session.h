@@ -59,10 +59,15 @@ struct ExpectedError {
 };
 void expect_errors(const std::string &scene, const std::vector<ExpectedError> &cases);
 
-// The error read_restart gives for a restart file of `scene` whose pair-style layout tag `tag`
-// (a 4-byte integer, doc/architecture.md) was given another version byte, as a file of another
-// plugin version would have it. The tag must occur exactly once in the file.
-std::string error_reading_another_layout(const std::string &scene, std::int32_t tag);
+// The error read_restart gives for a restart file of `scene` whose layout tag (the bytes of
+// `tag`: a 4-byte integer in a pair style's record, a double in the bond storage's) was changed
+// in its first byte, as a file of another plugin version would have it. The tag must occur
+// exactly once in the file.
+std::string error_reading_another_layout(const std::string &scene, const std::string &tag);
+template <class Tag> std::string error_reading_another_layout(const std::string &scene, Tag tag)
+{
+  return error_reading_another_layout(scene, std::string(reinterpret_cast<const char *>(&tag), sizeof(tag)));
+}
 
 // 1-rank against all-rank runs of one scenario, in one MPI job: `scenario(session, preamble)` runs
 // first on rank 0 alone (MPI_COMM_SELF) with preamble "newton on", then on every rank with

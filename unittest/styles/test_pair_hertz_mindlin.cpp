@@ -98,7 +98,7 @@ TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
 TEST(PairHertzMindlin, RestartFileOfAnotherLayoutIsRefused)
 {
   const std::string err = PDEM::test::error_reading_another_layout(
-      two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)), 0x50440201);
+      two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)), std::int32_t{0x50440201});
   EXPECT_NE(err.find("pair pdem/hertz/mindlin: the restart file holds this style's settings in layout 0x5044027e"),
             std::string::npos)
       << err;

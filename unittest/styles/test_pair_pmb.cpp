@@ -958,11 +958,22 @@ TEST(PairPMB, RestartFileOfAnotherLayoutIsRefused)
   const double dx = 0.001;
   const std::string err = PDEM::test::error_reading_another_layout(
       block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx), fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho)),
-      0x50440101);
+      std::int32_t{0x50440101});
   EXPECT_NE(err.find("pair pdem/pmb: the restart file holds this style's settings in layout 0x5044017e, but this "
                      "plugin reads layout 0x50440101"),
             std::string::npos)
       << err;
+}
+
+// The same for the bond families' storage (fix PDEM/BONDS), whose global record starts with its
+// tag as a double ("PD", 3, version 1): a flipped low byte of the double is another layout.
+TEST(PairPMB, BondStorageOfAnotherLayoutIsRefused)
+{
+  const double dx = 0.001;
+  const std::string err = PDEM::test::error_reading_another_layout(
+      block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx), fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho)),
+      double{0x50440301});
+  EXPECT_NE(err.find("the restart file holds the bond families in another layout"), std::string::npos) << err;
 }
 
 // The virial (pressure tensor) of a deformed block, from the global tally and from the per-atom
