@@ -29,20 +29,14 @@ import argparse
 import datetime
 import json
 import os
-import re
-import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import pdem_machine  # noqa: E402
+from pdem import cases, cone, runner
+from pdem.snapshots import read_snapshot
 
-ROOT = Path(__file__).resolve().parent.parent
-LAUNCHER = ROOT / "tools" / "pdem-lmp"
-LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-MEMORY = re.compile(r"Per MPI rank memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes")
+ROOT = runner.ROOT
 
 
 class NormalImpact:
@@ -65,7 +59,6 @@ class NormalImpact:
                  for s, k in ((0.8, 20), (0.8, 50), (0.5, 50), (0.8, 100))]
 
     def __init__(self):
-        self.compare = pdem_machine.load_script(self.folder / "compare.py", "normal_impact_compare")
         published = json.loads((self.folder / "published.json").read_text())
         self.paper = {q: published["quantities"][q]["values"][1] for q in self.quantities}
 
@@ -81,7 +74,7 @@ class NormalImpact:
         return merged
 
     def measure(self, run_dir, log):
-        result = self.compare.measure(self.compare.thermo_rows(log))
+        result = cases.normal_impact_table1(cases.normal_impact_rows(log))
         return {q: result[q] for q in self.quantities}
 
     def errors(self, quantities, reference):
@@ -116,8 +109,6 @@ class BrittleCylinder:
     variants += [("step", f"dtmax {dt:g} s", {"dx": 0.0005, "m": 3, "dtmax": dt}) for dt in (4e-8,)]
 
     def __init__(self):
-        self.compare = pdem_machine.load_script(self.folder / "compare.py", "brittle_cylinder_compare")
-        self.tool = self.compare.load_tool()
         self.checks = json.loads((self.folder / "published.json").read_text())["checks"]
 
     def key(self, params, ranks):
@@ -127,13 +118,14 @@ class BrittleCylinder:
         return {**self.scene, **params, "outdir": run_dir}
 
     def measure(self, run_dir, log):
-        p = self.compare.run_parameters(log)
-        h5, step, _ = self.compare.pick_snapshot(Path(run_dir), p, None, True, self.checks["measure_factor"])
-        _, time_s, x0, dmg = self.tool.read_snapshot(h5, step)
-        res = self.tool.measure(x0, dmg, threshold=self.checks["cone_threshold"], centre=(0.0, 0.0),
-                                surface=p["ztop"], spacing=p["dx"], seed_radius=p["R"])
-        cone = res["cone"]
-        return {"cone_angle_deg": cone["angle_to_surface_deg"] if cone and cone["flaring"] else None,
+        p = cases.brittle_parameters(log)
+        h5, step, _ = cases.brittle_pick_snapshot(run_dir, p, None, True, self.checks["measure_factor"])
+        snap = read_snapshot(h5, step, ("x0", "damage"))
+        time_s, x0, dmg = snap["time"], snap["x0"], snap["damage"]
+        res = cone.measure(x0, dmg, threshold=self.checks["cone_threshold"], centre=(0.0, 0.0),
+                           surface=p["ztop"], spacing=p["dx"], seed_radius=p["R"])
+        fit = res["cone"]
+        return {"cone_angle_deg": fit["angle_to_surface_deg"] if fit and fit["flaring"] else None,
                 "damaged_volume_mm3": res["damaged_volume"] * 1e9,
                 "ring_radius_mm": res["ring_radius"] * 1e3 if res.get("ring_radius") else None,
                 "depth_mm": res.get("depth", 0.0) * 1e3, "time_us": time_s * 1e6}
@@ -165,13 +157,6 @@ class BrittleCylinder:
 CASES = {c.name: c for c in (NormalImpact, BrittleCylinder)}
 
 
-def command(case, params, ranks, run_dir, log):
-    cmd = [str(LAUNCHER), "-np", str(ranks), "-in", str(case.folder / case.deck), "-log", str(log), "-screen", "none"]
-    for k, v in case.deck_variables(params, run_dir).items():
-        cmd += ["-var", k, str(v)]
-    return cmd
-
-
 def display_command(cmd):
     """The command as a user types it from the repository root (no temporary paths)."""
     shown, skip = [], False
@@ -191,25 +176,18 @@ def display_command(cmd):
 def run_variant(case, params, ranks):
     with tempfile.TemporaryDirectory() as tmp:
         log = Path(tmp) / "log.lammps"
-        cmd = command(case, params, ranks, tmp, log)
-        start = time.monotonic()
-        out = subprocess.run(cmd, capture_output=True, text=True)
-        wall = time.monotonic() - start
-        if out.returncode != 0:
-            raise RuntimeError(f"{' '.join(cmd)} failed:\n{out.stdout[-1500:]}{out.stderr[-1500:]}")
-        text = log.read_text()
+        res = runner.run(case.folder / case.deck, ranks, case.deck_variables(params, tmp), log=log, screen="none")
         quantities = case.measure(tmp, log)
-    loop = LOOP.findall(text)
-    bonds = re.search(r"built (\d+) bonds", text)
-    memory = MEMORY.findall(text)
+    loops = res.log.loops()
+    memory = res.log.memory_mb()
     return {
-        "params": params, "ranks": ranks, "wall_s": wall,
-        "loop_s": sum(float(l[0]) for l in loop), "steps": sum(int(l[2]) for l in loop),
-        "particles": int(loop[-1][3]) if loop else None, "bonds": int(bonds.group(1)) if bonds else None,
+        "params": params, "ranks": ranks, "wall_s": res.wall_s,
+        "loop_s": sum(loop.seconds for loop in loops), "steps": sum(loop.steps for loop in loops),
+        "particles": loops[-1].atoms if loops else None, "bonds": res.log.bonds()[0],
         # LAMMPS's own estimate of the largest rank's memory, times the ranks: an upper bound.
-        "memory_mb": max(float(m) for m in memory) * ranks if memory else None,
+        "memory_mb": max(memory) * ranks if memory else None,
         "quantities": quantities,
-        "command": display_command(cmd),
+        "command": display_command(res.command),
     }
 
 
@@ -310,7 +288,7 @@ def main():
             for q, v in result["quantities"].items()), flush=True)
 
     lines = ["# What accuracy costs in time", "",
-             f"Written by `tools/accuracy_cost.py` on {datetime.date.today()} ({pdem_machine.describe()}; {args.ranks} "
+             f"Written by `tools/accuracy_cost.py` on {datetime.date.today()} ({runner.describe_machine()}; {args.ranks} "
              "MPI ranks; shared machine, so wall times carry noise of tens of per cent). Choose the cheapest row "
              "whose error meets your tolerance; the Pareto front (plots) lists the rows nothing beats.", ""]
     pngs_all = []

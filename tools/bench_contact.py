@@ -11,13 +11,9 @@ number of contacts rather than the number of PD points. Prints figures; not part
 usage: tools/bench_contact.py [--steps N]
 """
 import argparse
-import re
-import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from pdem import decks, runner
 
 GAS = """
 units si
@@ -38,33 +34,18 @@ timestep 2e-7
 run {steps}
 """
 
-PLATE = """
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-neighbor 0.0001 multi
-lattice sc 0.001
-region box block -1 {n1} -1 {n1} -1 30
-region plate block 0 {n} 0 {n} 0 4
-create_box 2 box
-# size-aware binning: PD points and the sphere in separate collections
-neigh_modify collection/type 2 1 2
-create_atoms 1 region plate
-set type 1 diameter 0.001
-set type 1 volume 1e-9
-set type 1 mass 7.833e-6
-create_atoms 2 single {c} {c} 0.01399 units box
-set type 2 diameter 0.02
-set type 2 density 7833
-set type 2 volume 1.0
-velocity all set 0 0 0
+
+def plate(n, pair, steps):
+    """A sphere (R = 10 mm) resting on a PD plate of n x n x 4 spacings, with the pair lines `pair`."""
+    return decks.pd_block_and_sphere(f"-1 {n + 1} -1 {n + 1} -1 30", f"0 {n} 0 {n} 0 4", "7.833e-6",
+                                     f"{n * 0.0005} {n * 0.0005} 0.01399", "0.02") + f"""velocity all set 0 0 0
 {pair}
 fix nve all nve/sphere
 timestep 1e-8
 run {steps}
 """
+
+
 PAIR_CONTACT = """pair_style hybrid/overlay pdem/pmb 0.0030001 pdem/hertz/mindlin
 pair_coeff 1 1 pdem/pmb E 206e9 rho 7833 s0 1.0
 pair_coeff 2 2 pdem/hertz/mindlin E 206e9 nu 0.28
@@ -77,14 +58,11 @@ pair_coeff 1 2 none"""
 
 
 def run(text):
-    with tempfile.TemporaryDirectory() as tmp:
-        (Path(tmp) / "in.deck").write_text(text)
-        out = subprocess.run([str(ROOT / "tools" / "pdem-lmp"), "-in", "in.deck", "-log", "none"], cwd=tmp,
-                             capture_output=True, text=True)
-    loop = re.search(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", out.stdout)
-    if out.returncode or not loop:
-        sys.exit(out.stdout[-3000:] + out.stderr[-3000:])
-    return float(loop.group(1)) / int(loop.group(2))
+    """Seconds per step of the deck text's last run, on 1 rank."""
+    try:
+        return runner.run(text=text).step_cost()["step_s"]
+    except runner.RunError as err:
+        sys.exit(f"bench_contact: {err}")
 
 
 def main():
@@ -101,10 +79,10 @@ def main():
         print(f"   {name:<22} {t:10.3e}   x{t / base:5.2f}")
     print("2. sphere on a PD plate (4 layers), 1 rank: seconds per step")
     for n in (30, 60):
-        common = dict(n=n, n1=n + 1, c=n * 0.0005, steps=max(50, args.steps // 20))
-        base = run(PLATE.format(pair=PAIR_PD, **common))
-        pd_dem = run(PLATE.format(pair=PAIR_CONTACT, **common))
-        pd_all = run(PLATE.format(pair=PAIR_CONTACT + PD_PD, **common))
+        steps = max(50, args.steps // 20)
+        base = run(plate(n, PAIR_PD, steps))
+        pd_dem = run(plate(n, PAIR_CONTACT, steps))
+        pd_all = run(plate(n, PAIR_CONTACT + PD_PD, steps))
         points = (n + 1) ** 2 * 5
         print(f"   {points:7d} PD points: no contact {base:9.3e} | + sphere-PD contact {pd_dem:9.3e} "
               f"(+{100 * (pd_dem / base - 1):.1f} %) | + PD-PD contact too {pd_all:9.3e} (+{100 * (pd_all / base - 1):.1f} %)")

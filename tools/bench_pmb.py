@@ -16,35 +16,19 @@ speed drifts over minutes, the best of interleaved runs compares like with like.
 usage: tools/bench_pmb.py [--steps N] [--stock-steps N] [--ranks 1,2] [--repeat N]
 """
 import argparse
-import os
-import re
-import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-LAUNCHER = ROOT / "tools" / "pdem-lmp"
-BENCH = ROOT / "tools" / "bench"
+from pdem import runner
+
+BENCH = runner.ROOT / "tools" / "bench"
 
 
 def run(deck, steps, ranks, extra=(), env=None):
-    with tempfile.TemporaryDirectory() as tmp:
-        cmd = [str(LAUNCHER)] + (["-np", str(ranks)] if ranks > 1 else []) + \
-              ["-in", str(BENCH / deck), "-var", "steps", str(steps), "-log", "none", *extra]
-        out = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env={**os.environ, **(env or {})})
-    if out.returncode != 0:
-        sys.exit(f"benchmark run failed: {' '.join(cmd)}\n{out.stdout[-2000:]}{out.stderr[-2000:]}")
-    text = out.stdout
-    loop = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", text)
-    pair = re.search(r"^Pair\s+\|\s+\S+\s+\|\s+([0-9.eE+-]+)", text, re.M)
-    bonds = re.search(r"built (\d+) bonds .* = ([0-9.]+) bytes per bond", text)
-    return {
-        "step_s": float(loop.group(1)) / int(loop.group(3)),
-        "pair_s": float(pair.group(1)) / int(loop.group(3)) if pair else float("nan"),
-        "bonds": int(bonds.group(1)) if bonds else None,
-        "bytes_per_bond": float(bonds.group(2)) if bonds else None,
-    }
+    """step_cost() of a tools/bench deck run for `steps` steps (in a scratch folder)."""
+    try:
+        return runner.run(BENCH / deck, ranks, {"steps": steps}, args=extra, scratch=True, env=env).step_cost()
+    except runner.RunError as err:
+        sys.exit(f"benchmark run failed: {err}")
 
 
 def main():

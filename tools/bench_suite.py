@@ -25,36 +25,22 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import pdem_machine  # noqa: E402
+from pdem import decks, runner
 
-ROOT = Path(__file__).resolve().parent.parent
-LAUNCHER = ROOT / "tools" / "pdem-lmp"
+ROOT = runner.ROOT
+BENCH = ROOT / "tools" / "bench"
 
 
 KEPT_MARKER = "<!-- Sections below: not written by tools/bench_suite.py, which keeps them. -->"
 
 
-def load_bench_pmb():
-    return pdem_machine.load_script(ROOT / "tools" / "bench_pmb.py", "bench_pmb")
-
-
-def run_deck(text, ranks=1, variables=()):
-    """Runs a deck; returns seconds per step of its last run, atoms, bonds, memory (MB/rank max)."""
-    with tempfile.TemporaryDirectory() as tmp:
-        (Path(tmp) / "in.deck").write_text(text)
-        cmd = [str(LAUNCHER)] + (["-np", str(ranks)] if ranks > 1 else []) + ["-in", "in.deck", "-log", "none"]
-        for k, v in variables:
-            cmd += ["-var", k, str(v)]
-        out = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True)
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out.stdout)
-    if out.returncode or not loops:
-        sys.exit(f"benchmark deck failed:\n{text}\n{out.stdout[-3000:]}{out.stderr[-3000:]}")
-    bonds = re.search(r"built (\d+) bonds", out.stdout)
-    mem = re.findall(r"Per MPI rank memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes", out.stdout)
-    seconds, steps, atoms = [loop for loop in loops if int(loop[1]) > 0][-1]    # the last run with steps
-    return {"step_s": float(seconds) / int(steps), "atoms": int(atoms),
-            "bonds": int(bonds.group(1)) if bonds else 0, "mem_mb": float(mem[-1]) if mem else float("nan")}
+def run_deck(deck=None, text=None, ranks=1, variables=(), args=()):
+    """step_cost() of a deck file or text run in a scratch folder: seconds per step of its last
+    run with steps, atoms, bonds, memory of the largest rank (MB)."""
+    try:
+        return runner.run(deck, ranks, variables, args=args, text=text, scratch=True).step_cost()
+    except runner.RunError as err:
+        sys.exit(f"benchmark deck failed: {err}")
 
 
 CUBE = """
@@ -80,27 +66,8 @@ run {steps}
 
 # The impact scene of the effect table: a brittle PD block (24 x 24 x 10 mm, dx = 1 mm) hit at
 # 100 m/s by a steel sphere R = 3 mm; {pmb}/{contact}/{extra} switch effects.
-IMPACT = """
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-neighbor 0.0001 multi
-lattice sc 0.001
-region box block -1 25 -1 25 -1 30
-region target block 0 24 0 24 0 10
-create_box 2 box
-neigh_modify collection/type 2 1 2
-create_atoms 1 region target
-set type 1 diameter 0.001
-set type 1 volume 1e-9
-set type 1 mass 2.2e-6
-create_atoms 2 single 0.012 0.012 0.01351 units box
-set type 2 diameter 0.006
-set type 2 density 7833
-set type 2 volume 1.0
-group ball type 2
+IMPACT = decks.pd_block_and_sphere("-1 25 -1 25 -1 30", "0 24 0 24 0 10", "2.2e-6", "0.012 0.012 0.01351",
+                                   "0.006") + """group ball type 2
 velocity ball set 0 0 -100 units box
 pair_style hybrid/overlay pdem/pmb 0.0030001 pdem/hertz/mindlin
 pair_coeff 1 1 pdem/pmb E 22.35e9 rho 2200 s0 5e-4 {pmb}
@@ -131,8 +98,6 @@ def impact(steps, **kw):
     fields = dict(pmb="", contact="", pdpd="", extra="", steps=steps)
     fields.update(kw)
     return IMPACT.format(**fields)
-
-
 
 
 def bond_loop_floor():
@@ -174,7 +139,7 @@ def main():
     args = ap.parse_args()
     skip = {int(s) for s in args.skip.split(",") if s}
     scale = 0.2 if args.quick else 1.0
-    page = ["# Performance", "", f"Written by `tools/bench_suite.py` on {datetime.date.today()} on {pdem_machine.describe()}. "
+    page = ["# Performance", "", f"Written by `tools/bench_suite.py` on {datetime.date.today()} on {runner.describe_machine()}. "
             "Wall-clock figures on a shared machine: compare numbers within one section (measured in one run), "
             "not across pages.", ""]
 
@@ -184,17 +149,19 @@ def main():
 
     cylinder = {}
     if 1 not in skip:
-        bench = load_bench_pmb()
         say("## 1. pdem/pmb against stock peri/pmb (59,073-point cylinder, `tools/bench_pmb.py` scenes)")
         say("")
         say("| ranks | indenter | style | s/step | bond updates/s | bytes/bond | stock / ours |")
         say("|---|---|---|---|---|---|---|")
         for ranks, still in ((1, "no"), (2, "no"), (1, "yes")):
             flags = ["-var", "still", still]
-            stock = bench.run("in.stock_peri_cylinder", max(10, int(30 * scale)), ranks, flags)
-            ours = bench.run("in.pdem_pmb_cylinder", max(40, int(200 * scale)), ranks, ["-var", "pv", "no"] + flags)
-            mixed = bench.run("in.pdem_pmb_cylinder", max(40, int(200 * scale)), ranks,
-                              ["-var", "pv", "no", "-var", "precision", "mixed"] + flags)
+            stock = run_deck(BENCH / "in.stock_peri_cylinder", ranks=ranks, args=flags,
+                             variables={"steps": max(10, int(30 * scale))})
+            ours = run_deck(BENCH / "in.pdem_pmb_cylinder", ranks=ranks, args=["-var", "pv", "no"] + flags,
+                            variables={"steps": max(40, int(200 * scale))})
+            mixed = run_deck(BENCH / "in.pdem_pmb_cylinder", ranks=ranks,
+                             args=["-var", "pv", "no", "-var", "precision", "mixed"] + flags,
+                             variables={"steps": max(40, int(200 * scale))})
             if ranks == 1 and still == "no":
                 ratios = (stock["step_s"] / ours["step_s"], stock["step_s"] / mixed["step_s"])
             if still == "no":
@@ -225,7 +192,7 @@ def main():
         say("| points | bonds | s/step | ns per point-step | ns per bond-step |")
         say("|---|---|---|---|---|")
         for n in (20, 28, 36, 45):
-            r = run_deck(CUBE.format(n=n, steps=max(20, int(100 * scale))))
+            r = run_deck(text=CUBE.format(n=n, steps=max(20, int(100 * scale))))
             say(f"| {r['atoms']} | {r['bonds']} | {r['step_s']:.4f} | {1e9 * r['step_s'] / r['atoms']:.0f} | "
                 f"{1e9 * r['step_s'] / r['bonds']:.2f} |")
         say("")
@@ -258,7 +225,7 @@ def main():
         times = {key: [] for key in variants}
         for r in range(rounds):
             for key, deck in variants.items():
-                times[key].append(run_deck(deck)["step_s"])
+                times[key].append(run_deck(text=deck)["step_s"])
             print(f"  round {r + 1}/{rounds} done", file=sys.stderr, flush=True)
         med = {key: statistics.median(t) for key, t in times.items()}
         base = med["bare"]
@@ -283,11 +250,11 @@ def main():
     if 5 not in skip:
         say("## 5. The paper's full-size brittle cylinder (d = 60 mm, h = 30 mm, dx = 0.5 mm)")
         say("")
-        deck = (ROOT / "tools" / "bench" / "in.pdem_pmb_cylinder").read_text()
+        deck = (BENCH / "in.pdem_pmb_cylinder").read_text()
         deck = deck.replace("region cyl cylinder y 0.0 0.0 0.0150 -0.0100 0.0 units box",
                             "region cyl cylinder y 0.0 0.0 0.0300 -0.0300 0.0 units box")
         steps = max(5, int(20 * scale))
-        r = run_deck(deck, ranks=2, variables=[("steps", steps), ("pv", "yes")])
+        r = run_deck(text=deck, ranks=2, variables=[("steps", steps), ("pv", "yes")])
         total = 200e-6 / 1e-8
         say(f"{r['atoms']} points, {r['bonds']} bonds, 2 ranks: {r['step_s']:.3f} s/step over {steps} steps, "
             f"{r['mem_mb']:.0f} MB on the largest rank. Projected for 200 us at dt = 1e-8 s ({total:.0f} steps, "
@@ -296,7 +263,7 @@ def main():
         # The case deck itself: the sphere, glass-glass contact, alpha 0.25, adaptive dt, HDF5.
         case = ROOT / "examples" / "brittle-cylinder" / "in.brittle_cylinder"
         with tempfile.TemporaryDirectory() as tmp:
-            c = run_deck(case.read_text(), ranks=2,
+            c = run_deck(text=case.read_text(), ranks=2,
                          variables=[("speed", 160), ("tmax", f"{steps * 1e-8 + 1e-9:.3g}"), ("outdir", tmp)])
         say(f"The case deck (`examples/brittle-cylinder/in.brittle_cylinder`, 160 m/s: the sphere, "
             f"glass-glass contact, alpha 0.25, adaptive dt, HDF5 snapshots; {c['atoms']} atoms): "

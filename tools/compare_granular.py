@@ -7,12 +7,9 @@ Two steel spheres (R = 10 mm, E = 206 GPa, nu = 0.28, rho = 7833) meet at 1 m/s 
 (45 degrees) with friction 0.3. usage: tools/compare_granular.py
 """
 import math
-import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from pdem import runner
 R, E, NU, RHO = 0.01, 206e9, 0.28, 7833.0
 OURS = {
     "elastic": f"pair_style pdem/hertz/mindlin\npair_coeff * * E {E} nu {NU}",
@@ -61,21 +58,10 @@ run 3000
 
 
 def run(pair, oblique):
-    with tempfile.TemporaryDirectory() as tmp:
-        (Path(tmp) / "in.deck").write_text(deck(pair, oblique))
-        out = subprocess.run([str(ROOT / "tools" / "pdem-lmp"), "-in", "in.deck", "-log", "none"], cwd=tmp,
-                             capture_output=True, text=True)
-    if out.returncode:
-        sys.exit(out.stdout[-3000:] + out.stderr[-3000:])
-    rows, on = [], False
-    for line in out.stdout.splitlines():
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            on = True
-        elif on and w and w[0] == "Loop":
-            break
-        elif on:
-            rows.append([float(c) for c in w])
+    try:
+        rows = runner.run(text=deck(pair, oblique)).log.tables()[0].rows
+    except runner.RunError as err:
+        sys.exit(f"compare_granular: {err}")
     touching = [r for r in rows if r[2] > 0]
     return {"overlap": max(r[2] for r in rows), "force": max(r[3] for r in rows),
             "ft": max(abs(r[4]) for r in rows), "time": touching[-1][1] - touching[0][1] + 3e-8,

@@ -23,16 +23,16 @@ import argparse
 import hashlib
 import json
 import math
-import os
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from pdem import runner
+from pdem.logs import tagged_values
+
+ROOT = runner.ROOT
 DECK = ROOT / "examples" / "erosion-stream" / "in.erosion_stream"
-LAUNCHER = ROOT / "tools" / "pdem-lmp"
 RESULT_KEYS = ["inserted", "removed", "present", "target_mass", "main_body_mass", "eroded_mass",
                "damaged_attached_mass", "impacting_mass", "erosion_rate", "time", "steps"]
 
@@ -43,50 +43,20 @@ def floats(text):
 
 def parse_result(log_text):
     """The deck's last line, 'erosion-stream result: key value key value ...', as a dict."""
-    lines = [ln for ln in log_text.splitlines() if ln.startswith("erosion-stream result:")]
-    if not lines:
-        return None
-    words = lines[-1].split(":", 1)[1].split()
-    out = {words[k]: float(words[k + 1]) for k in range(0, len(words) - 1, 2)}
-    return out if all(k in out for k in RESULT_KEYS) else None
-
-
-def thermo_rows(log_text):
-    """Every thermo row of every run in the log, as dicts keyed by the column headers."""
-    rows, cols = [], None
-    for line in log_text.splitlines():
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            cols = w
-        elif cols and w and w[0] == "Loop":
-            cols = None
-        elif cols and len(w) == len(cols):
-            try:
-                rows.append(dict(zip(cols, (float(c) for c in w))))
-            except ValueError:
-                pass
-    return rows
+    out = tagged_values(log_text, "erosion-stream result:")
+    return out if out is not None and all(k in out for k in RESULT_KEYS) else None
 
 
 def run_point(speed, angle, seed, args, extra):
     """Runs the deck for one point; returns (result dict, wall seconds, thermo rows)."""
     with tempfile.TemporaryDirectory(prefix="erosion-sweep-") as tmp:
-        log = Path(tmp) / "log.lammps"
-        cmd = [str(LAUNCHER), "-np", str(args.np), "-in", str(DECK), "-var", "speed", f"{speed:g}",
-               "-var", "angle", f"{angle:g}", "-var", "seed", str(seed), "-var", "outdir", tmp,
-               "-log", str(log), "-screen", "none", "-echo", "none"]
-        for name, value in extra:
-            cmd += ["-var", name, value]
-        start = time.time()
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        wall = time.time() - start
-        text = log.read_text() if log.exists() else ""
-        result = parse_result(text)
-        if proc.returncode != 0 or result is None:
-            tail = "\n".join((text or proc.stdout + proc.stderr).splitlines()[-15:])
-            sys.exit(f"erosion_sweep: the run for speed {speed} angle {angle} seed {seed} failed "
-                     f"(exit {proc.returncode}):\n{tail}")
-        return result, wall, thermo_rows(text)
+        variables = [("speed", f"{speed:g}"), ("angle", f"{angle:g}"), ("seed", seed), ("outdir", tmp), *extra]
+        res = runner.run(DECK, args.np, variables, log=Path(tmp) / "log.lammps", screen="none",
+                         args=["-echo", "none"], check=False)
+    result = parse_result(res.log.text)
+    if res.returncode != 0 or result is None:
+        sys.exit(f"erosion_sweep: {res.error(f'for speed {speed} angle {angle} seed {seed} failed')}")
+    return result, res.wall_s, res.log.dicts()
 
 
 def deck_fingerprint(extra):

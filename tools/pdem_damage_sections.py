@@ -15,12 +15,14 @@ import argparse
 import sys
 from pathlib import Path
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from pdem.lattice import lattice_spacing, nearest_layer  # noqa: E402
+from pdem.snapshots import iter_snapshots  # noqa: E402
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -37,65 +39,57 @@ def main():
     args = ap.parse_args()
     field, _, component = args.field.partition(":")
 
-    with h5py.File(args.file, "r") as h5:
-        names = sorted(n for n in h5 if n.startswith("step_"))
-        if not names:
-            sys.exit(f"{args.file}: no snapshots")
-        if args.steps == "last":
-            names = names[-1:]
-        elif args.steps != "all":
-            wanted = {f"step_{int(s):012d}" for s in args.steps.split(",")}
-            missing = wanted - set(names)
-            if missing:
-                sys.exit(f"{args.file}: no snapshot {', '.join(sorted(missing))}")
-            names = sorted(wanted)
-        normal = AXES[args.axis]
-        u_axis, v_axis = [a for a in range(3) if a != normal]
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        for name in names:
-            g = h5[name]
-            if field not in g:
-                sys.exit(f"{args.file}: {name} has no dataset '{field}' (it has: {', '.join(sorted(g))})")
-            x0, x, values = g["x0"][()], g["x"][()], g[field][()]
-            if values.ndim == 2:
-                if not component:
-                    sys.exit(f"{args.file}: '{field}' has {values.shape[1]} components: name one, e.g. {field}:2")
-                values = values[:, int(component)]
-            if len(values) == 0:
-                print(f"{name}: no points")
-                continue
-            layers = np.unique(np.round(x0[:, normal], 12))
-            spacing = np.min(np.diff(layers)) if len(layers) > 1 else 1.0
-            # Default plane: the lattice layer nearest the body's centre (a centre between two layers
-            # would catch neither in a one-spacing slab).
-            centre = 0.5 * (x0[:, normal].min() + x0[:, normal].max())
-            plane = args.at if args.at is not None else layers[np.argmin(np.abs(layers - centre))]
-            slab = np.abs(x0[:, normal] - plane) <= 0.5 * spacing
-            fig, ax = plt.subplots(figsize=(6, 3.5))
-            shown = values[slab]
-            if field == "damage":
-                colours = dict(cmap="turbo", vmin=0.0, vmax=1.0)
-            elif shown.min() < 0.0 < shown.max():
-                # Signed fields (stress, displacement components): zero in the middle of the scale.
-                top = float(np.abs(shown).max())
-                colours = dict(cmap="coolwarm", vmin=-top, vmax=top)
-            else:
-                colours = dict(cmap="turbo")
-            sc = ax.scatter(x[slab, u_axis] * 1e3, x[slab, v_axis] * 1e3, c=shown, s=6, **colours)
-            fig.colorbar(sc, ax=ax, label=args.field)
-            ax.set_aspect("equal")
-            ax.set_xlabel(f"{'xyz'[u_axis]} (mm)")
-            ax.set_ylabel(f"{'xyz'[v_axis]} (mm)")
-            ax.set_title(f"{name}, t = {g.attrs['time'] * 1e6:.2f} us, {'xyz'[normal]} = {plane * 1e3:.2f} mm")
-            tag = "" if field == "damage" else "_" + "".join(ch if ch.isalnum() else "_" for ch in args.field).strip("_")
-            png = out / f"{Path(args.file).stem}{tag}_{name}.png"
-            fig.tight_layout()
-            fig.savefig(png, dpi=120)
-            plt.close(fig)
-            print(f"{png}: {int(slab.sum())} points in the section, {args.field} from {shown.min():.4g} "
-                  f"to {shown.max():.4g}")
+    normal = AXES[args.axis]
+    u_axis, v_axis = [a for a in range(3) if a != normal]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        for snap in iter_snapshots(args.file, args.steps, ("x0", "x", field)):
+            draw(snap, args, field, component, normal, u_axis, v_axis, out)
+    except ValueError as err:
+        sys.exit(str(err))
 
+
+def draw(snap, args, field, component, normal, u_axis, v_axis, out):
+    """The section picture of one snapshot, and its line of output."""
+    name, x0, x, values = snap["name"], snap["x0"], snap["x"], snap[field]
+    if values.ndim == 2:
+        if not component:
+            sys.exit(f"{args.file}: '{field}' has {values.shape[1]} components: name one, e.g. {field}:2")
+        values = values[:, int(component)]
+    if len(values) == 0:
+        print(f"{name}: no points")
+        return
+    try:
+        spacing = lattice_spacing(x0)
+    except ValueError:
+        spacing = 1.0       # a single point: any slab holds it
+    centre = 0.5 * (x0[:, normal].min() + x0[:, normal].max())
+    plane = args.at if args.at is not None else nearest_layer(x0[:, normal], centre)
+    slab = np.abs(x0[:, normal] - plane) <= 0.5 * spacing
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    shown = values[slab]
+    if field == "damage":
+        colours = dict(cmap="turbo", vmin=0.0, vmax=1.0)
+    elif shown.min() < 0.0 < shown.max():
+        # Signed fields (stress, displacement components): zero in the middle of the scale.
+        top = float(np.abs(shown).max())
+        colours = dict(cmap="coolwarm", vmin=-top, vmax=top)
+    else:
+        colours = dict(cmap="turbo")
+    sc = ax.scatter(x[slab, u_axis] * 1e3, x[slab, v_axis] * 1e3, c=shown, s=6, **colours)
+    fig.colorbar(sc, ax=ax, label=args.field)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"{'xyz'[u_axis]} (mm)")
+    ax.set_ylabel(f"{'xyz'[v_axis]} (mm)")
+    ax.set_title(f"{name}, t = {snap['time'] * 1e6:.2f} us, {'xyz'[normal]} = {plane * 1e3:.2f} mm")
+    tag = "" if field == "damage" else "_" + "".join(ch if ch.isalnum() else "_" for ch in args.field).strip("_")
+    png = out / f"{Path(args.file).stem}{tag}_{name}.png"
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    print(f"{png}: {int(slab.sum())} points in the section, {args.field} from {shown.min():.4g} "
+          f"to {shown.max():.4g}")
 
 if __name__ == "__main__":
     main()

@@ -20,16 +20,14 @@ usage: tools/pdem_profile.py DECK [--np N] [--steps N] [--warmup N] [--var NAME 
                              [--outdir DIR] [--keep-log FILE]
 """
 import argparse
-import os
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-LAUNCHER = ROOT / "tools" / "pdem-lmp"
+from pdem import runner
+from pdem.logs import Log, sections
 
 RUN_LINE = re.compile(r"^(\s*)run\s+(\S+)(.*)$")
 
@@ -53,25 +51,23 @@ def windowed_deck(text, warmup, steps):
 
 
 def last_run_block(log):
-    """Text of the last run that took steps: from its 'Loop time' line to the next 'Loop time'."""
-    blocks = [m.start() for m in re.finditer(r"^Loop time of", log, re.M)]
-    for start in reversed(blocks):
-        m = re.match(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", log[start:])
-        if m and int(m.group(3)) > 0:
-            # The plugin's table is printed just before the Loop time line of its run.
-            head = log.rfind("PDEM profile", 0, start)
-            prev = max((b for b in blocks if b < start), default=0)
-            return log[head if head > prev else start:], float(m.group(1)), int(m.group(2)), int(m.group(3))
-    sys.exit("pdem_profile: the log has no run that took steps")
+    """(text, Loop) of the last run that took steps: the text from its 'Loop time' line to the
+    end, with the plugin's table before it."""
+    spans = Log(log).loop_spans()
+    with_steps = [k for k, (loop, _, _) in enumerate(spans) if loop.steps > 0]
+    if not with_steps:
+        sys.exit("pdem_profile: the log has no run that took steps")
+    k = with_steps[-1]
+    loop, start, _ = spans[k]
+    # The plugin's table is printed just before the Loop time line of its run.
+    head = log.rfind("PDEM profile", 0, start)
+    prev = spans[k - 1][1] if k > 0 else 0
+    return log[head if head > prev else start:], loop
 
 
 def parse_sections(block):
-    lammps, plugin = {}, {}
-    for m in re.finditer(r"^(\w+)\s+\|\s+([0-9.eE+-]+)\s+\|\s+([0-9.eE+-]+)\s+\|\s+([0-9.eE+-]+)\s+\|", block, re.M):
-        lammps[m.group(1)] = (float(m.group(3)), float(m.group(4)))
-    other = re.search(r"^Other\s+\|\s+\|\s+([0-9.eE+-]+)", block, re.M)
-    if other:
-        lammps["Other"] = (float(other.group(1)), float("nan"))
+    lammps = {name: (avg, mx) for name, (_, avg, mx) in sections(block).items()}
+    plugin = {}
     for m in re.finditer(r"^  ([a-z0-9 ]+?)\s+\|\s+([0-9.]+)\s+\|\s+([0-9.]+)\s+\|\s+([0-9.]+)\s+\|\s+(\d+)$", block, re.M):
         plugin[m.group(1)] = (float(m.group(3)), float(m.group(4)), int(m.group(5)))
     builds = re.search(r"^Neighbor list builds = (\d+)", block, re.M)
@@ -102,26 +98,21 @@ def main():
         window = outdir / ("profile." + deck.name)
         window.write_text(windowed_deck(deck.read_text(), args.warmup, args.steps))
         log = outdir / "log.profile"
-        cmd = [str(LAUNCHER)] + (["-np", str(args.np)] if args.np > 1 else []) + \
-              ["-in", str(window), "-log", str(log), "-screen", "none"]
-        for name, value in args.var:
-            cmd += ["-var", name, value]
-        res = subprocess.run(cmd, cwd=outdir, capture_output=True, text=True,
-                             env={**os.environ, "PDEM_PROFILE": "1"})
+        res = runner.run(window, args.np, args.var, log=log, screen="none", cwd=outdir,
+                         env={"PDEM_PROFILE": "1"}, check=False)
         if res.returncode != 0 or not log.exists():
-            tail = log.read_text()[-3000:] if log.exists() else res.stdout[-3000:] + res.stderr[-3000:]
-            sys.exit(f"pdem_profile: the run failed ({' '.join(cmd)}):\n{tail}")
-        text = log.read_text()
+            sys.exit(f"pdem_profile: {res.error()}")
+        text = res.log.text
         if args.keep_log:
             shutil.copy(log, args.keep_log)
     finally:
         if tmp:
             shutil.rmtree(tmp, ignore_errors=True)
 
-    block, loop, procs, steps = last_run_block(text)
+    block, run = last_run_block(text)
+    loop, procs, steps = run.seconds, run.procs, run.steps
     lammps, plugin, builds = parse_sections(block)
-    atoms = re.search(r"for \d+ steps with (\d+) atoms", block)
-    print(f"{deck.name}: {steps} steps on {procs} ranks, {atoms.group(1) if atoms else '?'} atoms; "
+    print(f"{deck.name}: {steps} steps on {procs} ranks, {run.atoms} atoms; "
           f"loop {loop:.3f} s = {1e3 * loop / steps:.2f} ms/step; neighbor list builds {builds}")
     print(f"{'section':<22} {'avg ms/step':>12} {'max ms/step':>12} {'max/avg':>8} {'% of loop':>10} {'calls':>7}")
     for name, (avg, mx) in lammps.items():

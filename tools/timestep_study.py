@@ -17,16 +17,17 @@ usage: tools/timestep_study.py --workdir DIR [--settings 5e-9:100,1e-8:50,2e-8:1
                                [--time 9e-6] [--ranks 2] [--ranks-spread]
 """
 import argparse
+import math
 import re
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-DECK = ROOT / "examples" / "brittle-cylinder" / "in.brittle_cylinder"
-COMPARE = ROOT / "examples" / "brittle-cylinder" / "compare.py"
-LAUNCHER = ROOT / "tools" / "pdem-lmp"
+from pdem import runner
+from pdem.logs import Log
+
+DECK = runner.ROOT / "examples" / "brittle-cylinder" / "in.brittle_cylinder"
+COMPARE = runner.ROOT / "examples" / "brittle-cylinder" / "compare.py"
 
 MEASURES = [  # (label, the compare.py row it is read from: its "ours" column)
     ("angle (deg)", "cone angle to the surface"),
@@ -44,16 +45,13 @@ def run_setting(workdir, name, dtmax, csteps, args, ranks):
     if log.exists() and "Total wall time" in log.read_text():
         return out
     out.mkdir(parents=True, exist_ok=True)
-    cmd = [str(LAUNCHER)] + (["-np", str(ranks)] if ranks > 1 else []) + [
-        "-in", str(DECK), "-var", "speed", str(args.speed), "-var", "diam", str(args.diam),
-        "-var", "thick", str(args.thick), "-var", "tmax", str(args.tmax), "-var", "tsnap", "1e-6",
-        "-var", "dmin", "0", "-var", "dtmax", str(dtmax), "-var", "csteps", str(csteps),
-        "-var", "outdir", str(out), "-log", str(log), "-screen", "none"]
-    start = time.time()
-    res = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
-    if res.returncode != 0:
-        sys.exit(f"timestep_study: run {name} failed:\n{res.stdout[-2000:]}{res.stderr[-2000:]}")
-    (out / "wall.txt").write_text(f"{time.time() - start:.1f}\n")
+    variables = {"speed": args.speed, "diam": args.diam, "thick": args.thick, "tmax": args.tmax, "tsnap": "1e-6",
+                 "dmin": 0, "dtmax": dtmax, "csteps": csteps, "outdir": out}
+    try:
+        res = runner.run(DECK, ranks, variables, log=log, screen="none", cwd=out)
+    except runner.RunError as err:
+        sys.exit(f"timestep_study: run {name}: {err}")
+    (out / "wall.txt").write_text(f"{res.wall_s:.1f}\n")
     return out
 
 
@@ -76,12 +74,11 @@ def measures(out, at_time):
                     row[label] = float("nan")
     for label, _ in MEASURES:
         row.setdefault(label, float("nan"))
-    log = (out / "log.lammps").read_text()
-    thermo = [line.split() for line in log.splitlines() if re.match(r"^\s*\d+\s+[0-9.e+-]+\s+[0-9.e+-]+\s+\d\s", line)]
-    row["steps"] = int(thermo[-1][0]) if thermo else 0
-    row["vz end (m/s)"] = float(thermo[-1][5]) if thermo else float("nan")
-    loop = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", log)
-    row["loop (s)"] = sum(float(t) for t, n in loop)
+    log = Log.read(out / "log.lammps")
+    last = log.rows("Step", "vz")[-1:]
+    row["steps"] = int(last[0][0]) if last else 0
+    row["vz end (m/s)"] = last[0][1] if last else math.nan
+    row["loop (s)"] = sum(loop.seconds for loop in log.loops())
     wall = out / "wall.txt"
     row["wall (s)"] = float(wall.read_text()) if wall.exists() else float("nan")
     return row

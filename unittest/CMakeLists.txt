@@ -151,6 +151,12 @@ set_tests_properties(damage_extent_tool PROPERTIES TIMEOUT 120)
 # tools/pdem_profile.py and the plugin's section timers on the sphere-on-plate deck.
 add_test(NAME profile_tool
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_profile_tool.py")
+
+# The tools' shared package tools/pdem (logs, launcher runs, snapshots, lattice, flood fill) on
+# synthetic data; its numpy/h5py parts are skipped where PDEM_TOOLS_PYTHON is a bare python3.
+add_test(NAME tools_package
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_tools_package.py")
+set_tests_properties(tools_package PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 set_tests_properties(profile_tool PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # The cone-crack tool on synthetic point clouds with known cones (numpy, h5py, matplotlib: the venv).
 if(EXISTS "${PDEM_PYTHON}")

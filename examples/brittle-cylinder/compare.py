@@ -13,7 +13,6 @@ higher speed' is checked too. Tolerances and their reasons are in published.json
 Exit status: 1 if any checked row fails, 0 otherwise.
 """
 import argparse
-import importlib.util
 import json
 import math
 import sys
@@ -22,66 +21,15 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-TOOLS = HERE.parent.parent / "tools"
-
-
-def load_tool():
-    spec = importlib.util.spec_from_file_location("pdem_cone_crack", TOOLS / "pdem_cone_crack.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def run_parameters(log):
-    """The deck's 'brittle-cylinder: key value ...' line, as a dict."""
-    for line in Path(log).read_text().splitlines():
-        if line.startswith("brittle-cylinder:"):
-            w = line.split()[1:]
-            out = {}
-            for k, v in zip(w[0::2], w[1::2]):
-                try:
-                    out[k] = float(v)
-                except ValueError:
-                    out[k] = v
-            return out
-    raise SystemExit(f"compare: {log} has no 'brittle-cylinder:' line (not a log of in.brittle_cylinder?)")
-
-
-def run_logs(log):
-    """The log of a run and of its continuations from restart files: LOG, then LOG.2, LOG.3, ..."""
-    log = Path(log)
-    logs, n = [log], 2
-    while log.with_name(f"{log.name}.{n}").exists():
-        logs.append(log.with_name(f"{log.name}.{n}"))
-        n += 1
-    return logs
+sys.path.insert(0, str(HERE.parents[1] / "tools"))     # the repository's tools/: the pdem package
+from pdem import cases, cone, logs  # noqa: E402
+from pdem.snapshots import iter_snapshots, read_snapshot, snapshot_times  # noqa: E402
 
 
 def thermo_rows(log):
-    """(time, fz) of every thermo line of the log's runs and of its continuations (run_logs). A
-    continuation repeats the steps after its restart file; the later log's rows replace them."""
-    rows = []
-    for part in run_logs(log):
-        new = thermo_rows_of(part)
-        if new:
-            rows = [r for r in rows if r[0] < new[0][0]] + new
-    return rows
-
-
-def thermo_rows_of(log):
-    rows, cols = [], None
-    for line in Path(log).read_text().splitlines():
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            cols = w
-        elif cols and w and w[0] == "Loop":
-            cols = None
-        elif cols and len(w) == len(cols):
-            try:
-                rows.append((float(w[cols.index("Time")]), float(w[cols.index("fz")])))
-            except ValueError:
-                pass
-    return rows
+    """(time, fz) of every thermo line of the log's runs and of its continuations from restart
+    files (LOG.2, LOG.3, ...), whose rows replace the steps they repeat."""
+    return logs.continued_rows(log, ("Time", "fz"))
 
 
 def hertz(p, v):
@@ -93,37 +41,6 @@ def hertz(p, v):
     dmax = (15 * m * v * v / (16 * estar * math.sqrt(r))) ** 0.4
     fmax = 4.0 / 3.0 * estar * math.sqrt(r) * dmax ** 1.5
     return {"D_max": dmax, "F_max": fmax, "a_max": math.sqrt(r * dmax), "t_c": 2.9433 * dmax / v}
-
-
-def reflection_time(p):
-    """Earliest return of a P wave reflected by the far face or the side to the impact point."""
-    c_p = math.sqrt(p["E"] * 0.75 / (1.25 * 0.5 * p["rho"]))    # nu = 1/4 (bond-based PD)
-    return min(2.0 * p["thick"], p["diam"]) / c_p
-
-
-def pick_snapshot(run, p, time, last, factor):
-    """(file, step label, rule) of the state to measure: --last, --time T, or by default the last
-    snapshot at or before factor x the reflection time (published.json 'measure_at')."""
-    import h5py
-    final = run / "brittle_cylinder_final.h5"
-    series = run / "brittle_cylinder.h5"
-    if last:
-        return (final if final.exists() else series), "last", "the last state"
-    limit = time if time is not None else factor * reflection_time(p)
-    with h5py.File(series, "r") as h5:
-        names = sorted(n for n in h5 if n.startswith("step_"))
-        times = np.array([h5[n].attrs["time"] for n in names])
-    if time is not None:
-        k = int(np.argmin(np.abs(times - time)))
-        return series, names[k][5:], f"nearest to t = {time * 1e6:g} us"
-    rule = f"last snapshot at or before {factor:g} x t_refl = {limit * 1e6:.2f} us"
-    with h5py.File(final, "r") as h5:
-        tf = max(h5[n].attrs["time"] for n in h5 if n.startswith("step_")) if final.exists() else None
-    if tf is not None and tf <= limit:
-        return final, "last", rule
-    before = np.flatnonzero(times <= limit * (1 + 1e-9))
-    k = int(before[-1]) if len(before) else 0
-    return series, names[k][5:], rule
 
 
 def localisation(x0, damage, centre, radius):
@@ -151,42 +68,40 @@ def sections_over_time(run, p, png, panels=6, angle_deg=0.0):
     """The paper's Figs. 10-11: damage in a section through the axis at `panels` times: the plane
     y = 0 (angle 0), or the plane turned by `angle_deg` about the axis (the points within dx/2
     of it, placed at their distance along it), off the mirror planes x = 0, y = 0 and x = +-y."""
-    import h5py
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    with h5py.File(run / "brittle_cylinder.h5", "r") as h5:
-        names = sorted(n for n in h5 if n.startswith("step_"))
-        pick = [names[int(round(k))] for k in np.linspace(0, len(names) - 1, min(panels, len(names)))]
-        cols = 3
-        rows = int(math.ceil(len(pick) / cols))
-        aspect = p["thick"] / p["diam"]
-        fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols + 1.0, (4.0 * aspect + 0.8) * rows + 0.5),
-                                 squeeze=False, layout="constrained")
-        dx = p["dx"]
-        for ax, name, letter in zip(axes.flat, pick, "abcdefghi"):
-            g = h5[name]
-            x0, x, dmg = g["x0"][()], g["x"][()], g["damage"][()]
-            co, si = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
-            slab = np.abs(-si * x0[:, 0] + co * x0[:, 1]) <= 0.5 * dx
-            along = co * x[slab, 0] + si * x[slab, 1]
-            sc = ax.scatter(along * 1e3, x[slab, 2] * 1e3, c=dmg[slab], s=2.5, cmap="turbo", vmin=0, vmax=1, lw=0)
-            ax.set_aspect("equal")
-            if not slab.any():
-                # A run with -var dmin writes damaged points only: none yet. Show the empty section.
-                ax.set_xlim(-0.5e3 * p["diam"], 0.5e3 * p["diam"])
-                ax.set_ylim(0.0, 1e3 * p["thick"])
-                ax.text(0.5, 0.5, "no damaged point in this section", transform=ax.transAxes, ha="center",
-                        va="center", fontsize=8)
-            ax.set_title(f"({letter}) t = {g.attrs['time'] * 1e6:.1f} us", fontsize=9)
-            ax.tick_params(labelsize=7)
-        for ax in list(axes.flat)[len(pick):]:
-            ax.axis("off")
-        fig.colorbar(sc, ax=axes, shrink=0.9, label="damage")
-        plane = "y = 0 (x, z in mm)" if angle_deg == 0.0 else \
-            f"at {angle_deg:g} deg to y = 0, points within dx/2 (distance along it, z in mm)"
-        fig.suptitle(f"brittle cylinder, {p['speed']:g} m/s: damage in the section {plane}; cf. paper Figs. 10-11",
-                     fontsize=10)
+    series = run / "brittle_cylinder.h5"
+    names = [n for n, _ in snapshot_times(series)]
+    pick = [names[int(round(k))] for k in np.linspace(0, len(names) - 1, min(panels, len(names)))]
+    cols = 3
+    rows = int(math.ceil(len(pick) / cols))
+    aspect = p["thick"] / p["diam"]
+    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols + 1.0, (4.0 * aspect + 0.8) * rows + 0.5),
+                             squeeze=False, layout="constrained")
+    dx = p["dx"]
+    for ax, snap, letter in zip(axes.flat, iter_snapshots(series, pick, ("x0", "x", "damage")), "abcdefghi"):
+        x0, x, dmg = snap["x0"], snap["x"], snap["damage"]
+        co, si = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+        slab = np.abs(-si * x0[:, 0] + co * x0[:, 1]) <= 0.5 * dx
+        along = co * x[slab, 0] + si * x[slab, 1]
+        sc = ax.scatter(along * 1e3, x[slab, 2] * 1e3, c=dmg[slab], s=2.5, cmap="turbo", vmin=0, vmax=1, lw=0)
+        ax.set_aspect("equal")
+        if not slab.any():
+            # A run with -var dmin writes damaged points only: none yet. Show the empty section.
+            ax.set_xlim(-0.5e3 * p["diam"], 0.5e3 * p["diam"])
+            ax.set_ylim(0.0, 1e3 * p["thick"])
+            ax.text(0.5, 0.5, "no damaged point in this section", transform=ax.transAxes, ha="center",
+                    va="center", fontsize=8)
+        ax.set_title(f"({letter}) t = {snap['time'] * 1e6:.1f} us", fontsize=9)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(pick):]:
+        ax.axis("off")
+    fig.colorbar(sc, ax=axes, shrink=0.9, label="damage")
+    plane = "y = 0 (x, z in mm)" if angle_deg == 0.0 else \
+        f"at {angle_deg:g} deg to y = 0, points within dx/2 (distance along it, z in mm)"
+    fig.suptitle(f"brittle cylinder, {p['speed']:g} m/s: damage in the section {plane}; cf. paper Figs. 10-11",
+                 fontsize=10)
     fig.savefig(png, dpi=110)
     plt.close(fig)
     return png
@@ -229,19 +144,22 @@ def main():
     checks = published["checks"]
     thr = checks["cone_threshold"]
     cone_rule = checks["per_speed"][0]
-    tool = load_tool()
     if args.png:
         args.png.mkdir(parents=True, exist_ok=True)
 
     failed = 0
     summary = []
     for run in args.runs:
-        p = run_parameters(run / args.log)
+        try:
+            p = cases.brittle_parameters(run / args.log)
+            h5, step, rule = cases.brittle_pick_snapshot(run, p, args.time, args.last, checks["measure_factor"])
+            snap = read_snapshot(h5, step, ("x0", "damage"))
+        except (OSError, ValueError) as err:
+            sys.exit(f"compare: {err}")
         v = p["speed"]
         h = hertz(p, v)
-        h5, step, rule = pick_snapshot(run, p, args.time, args.last, checks["measure_factor"])
-        name, time, x0, dmg = tool.read_snapshot(h5, step)
-        res = tool.measure(x0, dmg, threshold=thr, centre=(0.0, 0.0), surface=p["ztop"], spacing=p["dx"],
+        name, time, x0, dmg = snap["name"], snap["time"], snap["x0"], snap["damage"]
+        res = cone.measure(x0, dmg, threshold=thr, centre=(0.0, 0.0), surface=p["ztop"], spacing=p["dx"],
                            seed_radius=p["R"])
         c = res["cone"]
         L = localisation(x0, dmg, (0.0, 0.0, p["ztop"]), p["R"])
@@ -250,7 +168,7 @@ def main():
         dx = p["dx"]
         print(f"== brittle cylinder, {v:g} m/s: {h5.name} {name}, t = {time * 1e6:.2f} us; dx {dx * 1e3:g} mm, "
               f"cylinder {p['diam'] * 1e3:g} x {p['thick'] * 1e3:g} mm, {int(p['points'])} points, alpha {p['alpha']} ==")
-        print(f"measured: {rule} (t_refl = min(2 h, d) / c_P = {reflection_time(p) * 1e6:.2f} us)")
+        print(f"measured: {rule} (t_refl = min(2 h, d) / c_P = {cases.brittle_reflection_time(p) * 1e6:.2f} us)")
         print(f"{'quantity':<44}{'published / theory':>26}{'ours':>12}{'difference':>12}  verdict")
         # Cone forms.
         ok = (c is not None and c["flaring"] and c["r_squared"] >= cone_rule["min_r_squared"]
@@ -287,8 +205,8 @@ def main():
               f"{(format(100 * (fpeak / h['F_max'] - 1), '+.0f') + '%') if fpeak else '-':>12}  (info: t/t_c = {time / h['t_c']:.2f})")
         if args.png:
             tag = f"{int(v)}ms"
-            print(f"picture: {tool.plot_section(res, x0, dmg, args.png / f'cone_{tag}.png', f'{v:g} m/s, t = {time * 1e6:.2f} us, damage > {thr:g}')}")
-            print(f"picture: {tool.plot_3d(res, x0, dmg, args.png / f'damage3d_{tag}.png', f'{v:g} m/s, t = {time * 1e6:.2f} us, points with damage > {thr:g}')}")
+            print(f"picture: {cone.plot_section(res, x0, dmg, args.png / f'cone_{tag}.png', f'{v:g} m/s, t = {time * 1e6:.2f} us, damage > {thr:g}')}")
+            print(f"picture: {cone.plot_3d(res, x0, dmg, args.png / f'damage3d_{tag}.png', f'{v:g} m/s, t = {time * 1e6:.2f} us, points with damage > {thr:g}')}")
             if (run / "brittle_cylinder.h5").exists():
                 print(f"picture: {sections_over_time(run, p, args.png / f'sections_{tag}.png')}")
                 print(f"picture: {sections_over_time(run, p, args.png / f'sections_{tag}_22deg.png', angle_deg=22.5)}")

@@ -21,8 +21,9 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "tools"))
-import pdem_damage_extent as extent  # noqa: E402
+sys.path.insert(0, str(HERE.parents[1] / "tools"))     # the repository's tools/: the pdem package
+from pdem import extent  # noqa: E402
+from pdem.snapshots import read_snapshot  # noqa: E402
 
 
 def ply_thicknesses(snap, dx):
@@ -63,7 +64,7 @@ def main():
     runs = {}
     for name, path, table in (("simple", args.simple, "table4"), ("hybrid", args.hybrid, "table5")):
         try:
-            snap = extent.load_snapshot(path, args.step)
+            snap = read_snapshot(path, args.step)
         except (OSError, ValueError) as err:
             sys.exit(f"compare: {err}")
         rho = pub[table]["plies"]["rho_kg_m3"]

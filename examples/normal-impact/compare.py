@@ -11,44 +11,8 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-TOUCH_GAP = 1e-6    # in.normal_impact places the sphere this far (m) above its first touch
-
-
-def thermo_rows(log):
-    """Rows (time, z_ball, vz_ball, fz_ball, plate_min_dz) of the last thermo table."""
-    rows, cols = [], None
-    for line in Path(log).read_text().splitlines():
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            cols, rows = w, []
-        elif cols and w and w[0] == "Loop":
-            cols = None
-        elif cols and len(w) == len(cols):
-            try:
-                rows.append(tuple(float(c) for c in w[1:6]))
-            except ValueError:
-                pass
-    return rows
-
-
-def measure(rows):
-    contact = [k for k, r in enumerate(rows) if r[3] > 0.0]
-    if not contact:
-        sys.exit("compare: the sphere never touched the plate (no contact force in the log)")
-    first, last = contact[0], contact[-1]
-    # The deck starts the sphere 1 um above the height where it touches the plate: the touching
-    # height is known exactly, whatever the thermo interval (a sampled one would be late by up to
-    # one interval's travel, ~4% of the penetration at 1 us).
-    z_touch = rows[0][1] - TOUCH_GAP
-    during = rows[first:last + 1]
-    return {
-        "impactor_max_displacement_mm": (z_touch - min(r[1] for r in during)) * 1e3,
-        "impactor_rebound_velocity_m_s": rows[-1][2] if last < len(rows) - 1 else max(r[2] for r in rows),
-        "max_contact_force_kN": max(r[3] for r in during) / 1e3,
-        "plate_max_displacement_mm": -min(r[4] for r in during) * 1e3,
-        "contact_time_us": (rows[last][0] - rows[first][0]) * 1e6,
-        "ended": last < len(rows) - 1,
-    }
+sys.path.insert(0, str(HERE.parents[1] / "tools"))     # the repository's tools/: the pdem package
+from pdem.cases import normal_impact_rows, normal_impact_table1  # noqa: E402
 
 
 def plot(rows, outdir):
@@ -81,10 +45,13 @@ def main():
     ap.add_argument("--strict", action="store_true")
     args = ap.parse_args()
     published = json.loads((HERE / "published.json").read_text())
-    rows = thermo_rows(args.log)
+    rows = normal_impact_rows(args.log)
     if not rows:
         sys.exit(f"compare: no thermo table in {args.log}")
-    ours = measure(rows)
+    try:
+        ours = normal_impact_table1(rows)
+    except ValueError as err:
+        sys.exit(f"compare: {err}")
     tol = published["tolerance_relative"]
     cols = published["columns"]
     print("== Normal impact on a simply supported steel plate: published (Table 1) | ours ==")

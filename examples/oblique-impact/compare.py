@@ -24,13 +24,15 @@ Only the standard library, numpy and matplotlib (Agg) are used.
 import argparse
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "tools"))     # the repository's tools/: the pdem package
+from pdem.logs import Log  # noqa: E402
+
 C_TC = 2.9432751843247  # t_c = C D_max / v: 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) (Johnson 1985, 11.1)
 
 
@@ -40,34 +42,15 @@ C_TC = 2.9432751843247  # t_c = C D_max / v: 2 sqrt(pi) Gamma(7/5) / Gamma(9/10)
 
 def read_log(path):
     """(params, columns): the deck's printed run parameters and the last thermo table as arrays."""
-    text = Path(path).read_text().splitlines()
-    params = None
-    for line in text:
-        m = re.match(r"^oblique-impact:\s+(.*)$", line)
-        if m:
-            w = m.group(1).split()
-            params = {w[k]: w[k + 1] for k in range(0, len(w) - 1, 2)}
+    log = Log.read(path)
+    params = log.tagged("oblique-impact:")
     if params is None:
         sys.exit(f"compare: {path} has no 'oblique-impact:' line (not a log of in.oblique_impact?)")
-    cols, rows, table = None, [], None
-    for line in text:
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            cols, rows = w, []
-        elif cols and w and w[0] == "Loop":
-            table, cols = (cols, rows), None
-        elif cols and len(w) == len(cols):
-            try:
-                rows.append([float(c) for c in w])
-            except ValueError:
-                pass
-    if table is None and cols:
-        table = (cols, rows)  # a log cut short: take what is there
-    if not table or not table[1]:
+    table = log.last_table()    # a log cut short: what there is of its table
+    if not table:
         sys.exit(f"compare: no thermo table in {path}")
-    names, data = table
-    a = np.array(data)
-    cols = {n: a[:, k] for k, n in enumerate(names)}
+    a = np.array(table.rows)
+    cols = {n: a[:, k] for k, n in enumerate(table.columns)}
     missing = [n for n in ("Time", "vx", "vz", "fx", "fz", "omegay") if n not in cols]
     if missing:
         sys.exit(f"compare: the thermo table of {path} lacks the columns {missing}")

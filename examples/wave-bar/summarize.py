@@ -7,25 +7,17 @@ import math
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))     # the repository's tools/: the pdem package
+from pdem.logs import Log  # noqa: E402
+
 E, RHO, DX, NX = 22.35e9, 2200.0, 0.001, 40
 DELTA = 3.0 * DX
 
 
 def read_modal_amplitude(log):
     """(time, q) rows of the last run's thermo table."""
-    rows, cols = [], None
-    for line in Path(log).read_text().splitlines():
-        words = line.split()
-        if words[:2] == ["Step", "v_t"]:
-            cols, rows = words, []
-        elif cols and len(words) == len(cols):
-            try:
-                rows.append((float(words[1]), float(words[2])))
-            except ValueError:
-                cols = None
-        elif cols and words[:1] == ["Loop"]:
-            cols = None
-    return rows
+    table = Log.read(log).last_table()
+    return table.select("v_t", "c_q") if table and table.has("v_t", "c_q") else []
 
 
 def lattice_prediction(k):

@@ -12,6 +12,7 @@
 #include "lammps.h"
 #include "utils.h"
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 
@@ -30,6 +31,32 @@ template <class T> void read_on_rank0_and_share(LAMMPS_NS::LAMMPS *lmp, FILE *fp
 {
   if (lmp->comm->me == 0) LAMMPS_NS::utils::sfread(FLERR, values, sizeof(T), n, fp, nullptr, lmp->error);
   MPI_Bcast(values, static_cast<int>(n * sizeof(T)), MPI_BYTE, 0, lmp->world);
+}
+
+// LAMMPS's layout of per-type-pair coefficients: for each type pair I <= J its setflag and, when
+// set, N values. get(i, j) gives them as std::array<double, N>; put(i, j, values) takes them back.
+template <int N, class Get> void write_type_pairs(FILE *fp, int ntypes, int **setflag, Get get)
+{
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (!setflag[i][j]) continue;
+      const auto values = get(i, j);
+      static_assert(values.size() == N, "write_type_pairs: get() gives N values");
+      fwrite(values.data(), sizeof(double), N, fp);
+    }
+}
+template <int N, class Put>
+void read_type_pairs(LAMMPS_NS::LAMMPS *lmp, FILE *fp, int ntypes, int **setflag, Put put)
+{
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      read_on_rank0_and_share(lmp, fp, &setflag[i][j], 1);
+      if (!setflag[i][j]) continue;
+      double values[N];
+      read_on_rank0_and_share(lmp, fp, values, N);
+      put(i, j, values);
+    }
 }
 
 // A pair style's layout tag: "PD", a style number and the layout's version, one byte each.

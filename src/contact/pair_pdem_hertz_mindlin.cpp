@@ -642,14 +642,10 @@ void PairHertzMindlin::write_restart(FILE *fp)
     const double t[3] = {youngs[i], poisson[i], shear[i]};
     fwrite(t, sizeof(double), 3, fp);
   }
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
-      fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (!setflag[i][j]) continue;
-      const double p[5] = {restitution_in[i][j], damping_in[i][j], tangential_damping_in[i][j], friction_in[i][j],
-                           rolling_in[i][j]};
-      fwrite(p, sizeof(double), 5, fp);
-    }
+  write_type_pairs<5>(fp, atom->ntypes, setflag, [this](int i, int j) {
+    return std::array<double, 5>{restitution_in[i][j], damping_in[i][j], tangential_damping_in[i][j],
+                                 friction_in[i][j], rolling_in[i][j]};
+  });
 }
 
 void PairHertzMindlin::read_restart(FILE *fp)
@@ -661,15 +657,10 @@ void PairHertzMindlin::read_restart(FILE *fp)
     read_on_rank0_and_share(lmp, fp, t, 3);
     youngs[i] = t[0], poisson[i] = t[1], shear[i] = t[2];
   }
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
-      read_on_rank0_and_share(lmp, fp, &setflag[i][j], 1);
-      if (!setflag[i][j]) continue;
-      double p[5];
-      read_on_rank0_and_share(lmp, fp, p, 5);
-      restitution_in[i][j] = p[0], damping_in[i][j] = p[1], tangential_damping_in[i][j] = p[2];
-      friction_in[i][j] = p[3], rolling_in[i][j] = p[4];
-    }
+  read_type_pairs<5>(lmp, fp, atom->ntypes, setflag, [this](int i, int j, const double *p) {
+    restitution_in[i][j] = p[0], damping_in[i][j] = p[1], tangential_damping_in[i][j] = p[2];
+    friction_in[i][j] = p[3], rolling_in[i][j] = p[4];
+  });
 }
 
 double PairHertzMindlin::memory_usage()

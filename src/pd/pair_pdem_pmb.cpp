@@ -708,14 +708,10 @@ void PairPMB::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++) fwrite(&density[i], sizeof(double), 1, fp);
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
-      fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (!setflag[i][j]) continue;
-      const double values[5] = {youngs_in[i][j], crit_stretch_in[i][j], fracture_energy_in[i][j], yield_in[i][j],
-                                alpha_in[i][j]};
-      fwrite(values, sizeof(double), 5, fp);
-    }
+  write_type_pairs<5>(fp, atom->ntypes, setflag, [this](int i, int j) {
+    return std::array<double, 5>{youngs_in[i][j], crit_stretch_in[i][j], fracture_energy_in[i][j], yield_in[i][j],
+                                 alpha_in[i][j]};
+  });
 }
 
 void PairPMB::read_restart(FILE *fp)
@@ -723,18 +719,13 @@ void PairPMB::read_restart(FILE *fp)
   read_restart_settings(fp);
   allocate();
   for (int i = 1; i <= atom->ntypes; i++) read_on_rank0_and_share(lmp, fp, &density[i], 1);
-  for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) {
-      read_on_rank0_and_share(lmp, fp, &setflag[i][j], 1);
-      if (!setflag[i][j]) continue;
-      double values[5];
-      read_on_rank0_and_share(lmp, fp, values, 5);
-      youngs_in[i][j] = values[0];
-      crit_stretch_in[i][j] = values[1];
-      fracture_energy_in[i][j] = values[2];
-      yield_in[i][j] = values[3];
-      alpha_in[i][j] = values[4];
-    }
+  read_type_pairs<5>(lmp, fp, atom->ntypes, setflag, [this](int i, int j, const double *values) {
+    youngs_in[i][j] = values[0];
+    crit_stretch_in[i][j] = values[1];
+    fracture_energy_in[i][j] = values[2];
+    yield_in[i][j] = values[3];
+    alpha_in[i][j] = values[4];
+  });
 }
 
 double PairPMB::memory_usage() { return Pair::memory_usage() + bond_list_bytes(); }
