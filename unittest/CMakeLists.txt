@@ -157,12 +157,22 @@ add_test(NAME profile_tool
 add_test(NAME tools_package
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_tools_package.py")
 set_tests_properties(tools_package PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
+
+# Every registered style has a doc page in the LAMMPS manual's layout (standard library only).
+add_test(NAME doc_pages
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_doc_pages.py")
 set_tests_properties(profile_tool PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # The cone-crack tool on synthetic point clouds with known cones (numpy, h5py, matplotlib: the venv).
 if(EXISTS "${PDEM_PYTHON}")
   add_test(NAME cone_crack_tool
     COMMAND "${PDEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_cone_crack_tool.py")
   set_tests_properties(cone_crack_tool PROPERTIES TIMEOUT 120)
+  # The XDMF sidecar of fix pdem/output read by meshio (and VTK where installed), snapshot by
+  # snapshot as the HDF5 file holds it (the sphere-on-plate deck, 300 steps: 4 snapshots).
+  add_test(NAME xdmf_readers
+    COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.sphere_plate -var steps 300 -var outdir $out -log none -screen none && '${PDEM_PYTHON}' '${CMAKE_CURRENT_SOURCE_DIR}/xdmf_readers_check.py' $out/sphere_plate.xmf"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sphere-on-plate)
+  set_tests_properties(xdmf_readers PROPERTIES TIMEOUT 300)
 endif()
 set_tests_properties(example_erosion_stream_bad_args PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 

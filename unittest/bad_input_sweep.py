@@ -41,6 +41,8 @@ create_atoms 1 single 0.5 0.5 0.5 units box
 set type 1 diameter 0.01
 set type 1 density 7800
 """
+# A second PD type, so that a deck that runs has every pair coefficient.
+TYPE2 = "pair_coeff 2 2 E 1e9 rho 2200 s0 1e-3\n"
 HM = "pair_style pdem/hertz/mindlin\npair_coeff * * E 206e9 nu 0.28\n"
 
 CASES = [
@@ -123,6 +125,17 @@ CASES = [
     ("damage: unknown compute", PD + PMB + "pair_coeff 2 2 E 1e9 rho 2200 s0 1e-3\nfix d all pdem/damage 10 out.h5 fields c_nope\nrun 0\n",
      "no compute with ID nope"),
     ("damage: atom style without x0", SPHERES + HM + "fix d all pdem/damage 10 out.h5\n", "needs the reference positions"),
+    # the sidecar could not be written, or two fixes shared a file: both were silent
+    ("output: sidecar path is a directory", PD + PMB + TYPE2 + "shell mkdir side.xmf\nfix d all pdem/output 10 side.h5\nrun 0\n",
+     "cannot write its XDMF sidecar side.xmf"),
+    ("output: two fixes on one file", PD + PMB + TYPE2 + "fix a all pdem/damage 10 same.h5\nfix b all pdem/output 20 ./same.h5\n"
+     "run 0\n", "writes ./same.h5 too"),
+    # HDF5's own error stack came before the message
+    ("output: folder missing", PD + PMB + TYPE2 + "fix d all pdem/output 10 no/such/folder/x.h5\nrun 0\n",
+     "cannot write its XDMF sidecar no/such/folder/x.xmf"),
+    ("output: the HDF5 path is a directory", PD + "pair_style pdem/pmb 0.0012\npair_coeff * * E 22.35e9 rho 2200 s0 5e-4\n"
+     "shell mkdir dir.h5\nfix d all pdem/output 10 dir.h5\nrun 0\n",
+     "cannot create dir.h5"),
     # fix pdem/guard, compute pdem/damage/atom
     ("guard: no N", SPHERES + HM + "fix g all pdem/guard\n", "expected 'fix ID group pdem/guard N'"),
     ("guard: zero N", SPHERES + HM + "fix g all pdem/guard 0\n", "expected 'fix ID group pdem/guard N'"),
@@ -169,6 +182,8 @@ def main():
                     problems.append(f"message lacks '{expected}'")
                 if " nan " in out.lower() or "-nan" in out.lower():
                     problems.append("NaN in output")
+                if "HDF5-DIAG" in out:
+                    problems.append("HDF5's error stack in the output")
             except subprocess.TimeoutExpired:
                 problems = ["hung (60 s)"]
                 out = ""

@@ -6,7 +6,7 @@ usage: compare.py LOG [--png DIR] [--no-strict]
 LOG is the log.lammps of in.oblique_impact. The script reads the run parameters the deck prints
 ("oblique-impact: theta ... speed ... aim ...") and the thermo table, and computes the
 non-dimensional normal force F_n/F_max and tangential force F_t/(mu F_max) against t/t_c, where
-F_max and t_c are the Hertz values of the sphere on a flat elastic half-space (physics.md §3).
+F_max and t_c are the Hertz values of the sphere on a flat elastic half-space (doc/theory.md 3.12).
 It compares them with two references that it integrates itself (no LAMMPS involved):
 
   half-space  the sphere on a rigid flat with the plugin's contact law (Hertz normal force,
@@ -69,7 +69,7 @@ def materials(pub):
 
 
 def hertz(m, E_star, R_star, v_n):
-    """Closed-form elastic Hertz impact (physics.md §3): D_max, F_max, t_c."""
+    """Closed-form elastic Hertz impact (doc/theory.md 3.12): D_max, F_max, t_c."""
     D_max = (15 * m * v_n ** 2 / (16 * E_star * math.sqrt(R_star))) ** 0.4
     F_max = 4.0 / 3.0 * E_star * math.sqrt(R_star) * D_max ** 1.5
     return D_max, F_max, C_TC * D_max / v_n
@@ -77,7 +77,7 @@ def hertz(m, E_star, R_star, v_n):
 
 def integrate_reference(kind, R, m, E_star, G_star, mu, v_t0, v_n0, dx, aim, t_c):
     """Sphere against a rigid flat (kind 'half-space') or the fixed top PD points ('lattice'),
-    with the contact law of pair pdem/hertz/mindlin (physics.md §3; src/laws/hertz_mindlin.h
+    with the contact law of pair pdem/hertz/mindlin (doc/theory.md section 3; src/laws/hertz_mindlin.h
     restated in numpy): velocity-Verlet as fix nve/sphere, dt = t_c/4000.
 
     Returns a dict of arrays: t (from first touch), Fx, Fz (force on the sphere), vx, vz, wy."""

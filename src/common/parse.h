@@ -10,6 +10,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 namespace PDEM {
@@ -30,6 +31,18 @@ inline int positive_int(const std::string &text)
 }
 
 enum class Range { Any, Positive, NonNegative, UnitInterval /* (0,1] */ };
+
+// A coefficient the deck did not give is NaN until the style mixes or defaults it.
+constexpr double not_given = std::numeric_limits<double>::quiet_NaN();
+inline bool given(double v) { return !std::isnan(v); }
+
+// Whether a pair_coeff line for types ilo..ihi x jlo..jhi (J >= I) sets some type's own pair I I.
+inline bool covers_diagonal(int ilo, int ihi, int jlo, int jhi)
+{
+  for (int i = ilo; i <= ihi; i++)
+    if (i >= jlo && i <= jhi) return true;
+  return false;
+}
 
 struct ArgReader {
   LAMMPS_NS::Error *error;

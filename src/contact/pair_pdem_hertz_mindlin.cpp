@@ -2,6 +2,7 @@
 
 #include "common/parse.h"
 #include "common/profile.h"
+#include "common/adaptive_step.h"
 #include "common/dispatch.h"
 #include "common/global_restart.h"
 #include "contact/fix_pdem_contacts.h"
@@ -32,8 +33,6 @@ using namespace LAMMPS_NS;
 namespace PDEM {
 
 namespace {
-constexpr double not_given = std::numeric_limits<double>::quiet_NaN();
-bool given(double v) { return !std::isnan(v); }
 // Value of a pair entry: as given, else (for I != J) the mean of the two types' own values,
 // else `fallback`.
 double pair_or_mean(double **in, int i, int j, double fallback)
@@ -124,10 +123,8 @@ void PairHertzMindlin::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   const ArgReader args{error, lmp, "pair_coeff (pdem/hertz/mindlin)"};
-  bool covers_diagonal = false;
-  for (int i = ilo; i <= ihi; i++)
-    for (int j = std::max(jlo, i); j <= jhi; j++) covers_diagonal |= (i == j);
-  const bool single_pair = !covers_diagonal && ilo == ihi && jlo == jhi;
+  const bool diagonal = covers_diagonal(ilo, ihi, jlo, jhi);
+  const bool single_pair = !diagonal && ilo == ihi && jlo == jhi;
 
   // E, nu, G are properties of a type. On a line for one pair I J they may take two values,
   // type I's then type J's (one value: both types). `second` receives the second value or NaN.
@@ -166,7 +163,7 @@ void PairHertzMindlin::coeff(int narg, char **arg)
   if (given(e) && given(psi))
     error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): give restitution or damping, not both");
   // A wildcard line that covers types' own pairs (e.g. * *) gives those types the material.
-  if ((given(E) || given(nu) || given(G)) && !covers_diagonal && !single_pair)
+  if ((given(E) || given(nu) || given(G)) && !diagonal && !single_pair)
     error->all(FLERR, "pair_coeff (pdem/hertz/mindlin): E, nu and G belong to types; give them on a line for "
                       "one type (I I) or one pair (I J, with one value for both types or two values, I's then J's)");
 
@@ -316,7 +313,7 @@ double PairHertzMindlin::init_one(int i, int j)
   return max_radius[i] + max_radius[j];
 }
 
-template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMindlin::eval(int eflag, int vflag)
+template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void PairHertzMindlin::eval(int eflag, int vflag)
 {
   constexpr bool HISTORY = FRICTION || ROLLING;
   constexpr int roll_offset = FRICTION ? 3 : 0;
@@ -341,7 +338,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
     const int itype = type[i];
     const int *jlist;
     int jnum;
-    row(ii, i, jlist, jnum);
+    candidates_of(ii, i, jlist, jnum);
     new_partner.clear();
     new_values.clear();
 
@@ -370,7 +367,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
       const double *omega_i = pd_type[itype] ? no_spin : omega[i];
       const double *omega_j = pd_type[jtype] ? no_spin : omega[j];
       const laws::PairResult res =
-          laws::hertz_mindlin_pair<DAMP, DAMP, FRICTION, TENSILE>(cp, g, v[i], v[j], omega_i, omega_j, dt, history);
+          laws::hertz_mindlin_pair<DAMP, DAMP, FRICTION, PULL_ALLOWED>(cp, g, v[i], v[j], omega_i, omega_j, dt, history);
       const bool takes_torque = !pd_type[itype];
       for (int k = 0; k < 3; k++) {
         f[i][k] += res.F_i[k];
@@ -379,7 +376,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
       if (record_sphere_force && !pd_type[jtype])
         for (int k = 0; k < 3; k++) sphere_force[3 * i + k] += res.F_i[k];
       if (ROLLING) {
-        const double K_n = cp.kn_pref * std::sqrt(g.D);
+        const double K_n = laws::hertz_normal_stiffness(cp, g.D);
         double M[3];
         laws::rolling_resistance_epsd(cp, rolling[itype][jtype], K_n, std::fabs(res.F_n), g.n, omega_i, omega_j,
                                       dt, history + roll_offset, M);
@@ -393,9 +390,8 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void PairHertzMi
       if (eflag || vflag) {
         // Each contact is evaluated from both sides: each side tallies half.
         if (eflag) {
-          // Elastic energy: Hertz 2/5 F_el D; tangential spring 1/2 K_t |D_t|^2 (K_t at the current D).
-          double w = 0.4 * (4.0 / 3.0) * cp.E_star * std::sqrt(cp.R_star) * g.D * std::sqrt(g.D) * g.D;
-          if (FRICTION) w += 0.5 * cp.kt_pref * std::sqrt(g.D) * laws::dot3(history, history);
+          double w = laws::hertz_elastic_energy(cp, g.D);
+          if (FRICTION) w += laws::mindlin_spring_energy(cp, g.D, history);
           if (eflag_global) eng_vdwl += 0.5 * w;
           if (eflag_atom) eatom[i] += 0.5 * w;
         }
@@ -437,13 +433,18 @@ void PairHertzMindlin::coincident_centres(int i, int j)
 void PairHertzMindlin::warn_overlap(int i, int j, double D)
 {
   overlap_warned = true;
+  // With fix pdem/adapt resolving contacts the step is not the cause: the contact is too soft, or
+  // something else drives the bodies together.
+  const bool adaptive = adaptive_step_limits(modify, "contact");
+  const char *cause = adaptive
+      ? "fix pdem/adapt resolves the contact in time, so the contact is too soft to stop the bodies (PD fragments "
+        "driven together by their bonds, a stiffer material pair needed)"
+      : "the time step is too large for this contact (use fix pdem/adapt or a smaller timestep), or the contact "
+        "is too soft to stop the bodies (PD fragments driven together, a stiffer material pair)";
   error->warning(FLERR, "pair pdem/hertz/mindlin: step {}: atoms {} and {} overlap by {:.4g} = {:.0f}% of the smaller "
-                        "radius, far outside Hertz theory: the time step is too large for this contact (use fix "
-                        "pdem/adapt or a smaller timestep), or the contact is too soft to stop the bodies (PD "
-                        "fragments driven together, a stiffer material pair). Further such warnings suppressed in "
-                        "this run",
+                        "radius, far outside Hertz theory: {}. Further such warnings suppressed in this run",
                  update->ntimestep, atom->tag[i], atom->tag[j], D,
-                 100.0 * D / std::min(atom->radius[i], atom->radius[j]));
+                 100.0 * D / std::min(atom->radius[i], atom->radius[j]), cause);
 }
 
 void PairHertzMindlin::compute(int eflag, int vflag)
@@ -460,8 +461,8 @@ void PairHertzMindlin::compute(int eflag, int vflag)
   }
   profile::Scope timer(profile::contact_pairs);
   // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
-  with_flags([&](auto damp, auto friction, auto rolling, auto tensile) {
-    eval<damp(), friction(), rolling(), tensile()>(ev && eflag_either, ev && vflag_either);
+  with_flags([&](auto damp, auto friction, auto rolling, auto pull_allowed) {
+    eval<damp(), friction(), rolling(), pull_allowed()>(ev && eflag_either, ev && vflag_either);
   }, any_damping, any_friction, any_rolling, !limit_damping);
 }
 
@@ -485,8 +486,8 @@ void PairHertzMindlin::setup()
 
 bool PairHertzMindlin::filters_bonds() const { return bonds && bonds->built; }
 
-// Neighbours of row ii (atom i) that a contact can join.
-void PairHertzMindlin::row(int ii, int i, const int *&partners, int &count) const
+// Neighbours of entry ii (atom i) that a contact can join.
+void PairHertzMindlin::candidates_of(int ii, int i, const int *&partners, int &count) const
 {
   if (candidates.valid) {
     partners = candidates.partners.data() + candidates.first[ii];
@@ -518,11 +519,11 @@ void PairHertzMindlin::rebuild_candidates()
   const int inum = list->inum;
   candidates.first.assign(inum + 1, 0);
   candidates.partners.clear();
-  candidates.row_of.assign(atom->nlocal, -1);
+  candidates.entry_of.assign(atom->nlocal, -1);
   for (int ii = 0; ii < inum; ii++) {
     const int i = list->ilist[ii];
     candidates.first[ii] = static_cast<int>(candidates.partners.size());
-    if (i < atom->nlocal) candidates.row_of[i] = ii;
+    if (i < atom->nlocal) candidates.entry_of[i] = ii;
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -535,18 +536,18 @@ void PairHertzMindlin::rebuild_candidates()
   candidates.valid = true;
 }
 
-// A pair whose bond broke joins both its ends' rows (an end that is a ghost here is the owning
+// A pair whose bond broke joins both its ends' entries (an end that is a ghost here is the owning
 // rank's to add), if the neighbor list holds it: a pair outside it cannot come within the
 // contact cutoff before the next re-neighbouring.
 void PairHertzMindlin::add_broken_pairs()
 {
-  std::vector<std::pair<int, int>> added;    // (row, partner)
+  std::vector<std::pair<int, int>> added;    // (entry, partner)
   auto add = [&](int i, int j) {
-    if (i >= atom->nlocal || candidates.row_of[i] < 0) return;
+    if (i >= atom->nlocal || candidates.entry_of[i] < 0) return;
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++)
       if ((jlist[jj] & NEIGHMASK) == j) {
-        added.emplace_back(candidates.row_of[i], j);
+        added.emplace_back(candidates.entry_of[i], j);
         return;
       }
   };
@@ -584,7 +585,7 @@ double PairHertzMindlin::contact_time_step(double steps)
       const int i = list->ilist[ii];
       const int *jlist;
       int jnum;
-      row(ii, i, jlist, jnum);
+      candidates_of(ii, i, jlist, jnum);
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
@@ -666,7 +667,7 @@ void PairHertzMindlin::read_restart(FILE *fp)
 double PairHertzMindlin::memory_usage()
 {
   return Pair::memory_usage() +
-      sizeof(int) * (candidates.first.capacity() + candidates.partners.capacity() + candidates.row_of.capacity());
+      sizeof(int) * (candidates.first.capacity() + candidates.partners.capacity() + candidates.entry_of.capacity());
 }
 
 }    // namespace PDEM

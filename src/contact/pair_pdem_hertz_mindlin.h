@@ -81,11 +81,11 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   // (they interact through the bond and never touch). Inside an intact PD body the contact cutoff
   // (2 r + skin) lies within the horizon, so this list is nearly empty and the step pays for
   // contacts, not for lattice neighbours. Rebuilt when the neighbor list is; a bond that breaks in
-  // between adds its pair (FixBonds::breaks_since_look). Rows follow the list's ilist order.
+  // between adds its pair (FixBonds::breaks_since_look). Entries follow the list's ilist order.
   struct Candidates {
-    std::vector<int> first;     // row ii: partners[first[ii] .. first[ii + 1])
+    std::vector<int> first;     // entry ii: partners[first[ii] .. first[ii + 1])
     std::vector<int> partners;  // local or ghost indices, special bits stripped
-    std::vector<int> row_of;    // local atom -> its row, or -1
+    std::vector<int> entry_of;  // local atom -> its entry, or -1
     LAMMPS_NS::bigint built_at_call = -1, built_at_step = -1;    // neighbor->ncalls, lastcall
     bool valid = false;
   } candidates;
@@ -93,8 +93,9 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   void refresh_candidates(bool rebuild);
   void rebuild_candidates();
   void add_broken_pairs();
-  void row(int ii, int i, const int *&partners, int &count) const;
-  template <bool DAMP, bool FRICTION, bool ROLLING, bool TENSILE> void eval(int eflag, int vflag);
+  void candidates_of(int ii, int i, const int *&partners, int &count) const;
+  // PULL_ALLOWED: the damped normal force may turn tensile at the end of a contact (limit_damping no).
+  template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void eval(int eflag, int vflag);
 };
 
 }    // namespace PDEM

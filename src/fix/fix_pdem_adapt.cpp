@@ -12,10 +12,12 @@
 #include "force.h"
 #include "modify.h"
 #include "output.h"
+#include "platform.h"
 #include "pair.h"
 #include "timer.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -66,7 +68,7 @@ FixAdaptiveTimeStep::FixAdaptiveTimeStep(LAMMPS *lmp, int narg, char **arg) : Fi
 
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 5;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -95,7 +97,12 @@ void FixAdaptiveTimeStep::init()
     error->all(FLERR, "fix pdem/adapt: every criterion (pd, contact, displace) is off");
 }
 
-void FixAdaptiveTimeStep::setup(int) { adapt(); }
+void FixAdaptiveTimeStep::setup(int)
+{
+  adapt();
+  run_start_wall = platform::walltime();
+  run_start_time = elapsed_time();
+}
 
 // As thermo keyword time: the time up to the last dt change plus the steps taken at this dt.
 double FixAdaptiveTimeStep::elapsed_time() const
@@ -206,11 +213,28 @@ void FixAdaptiveTimeStep::restart(char *buf)
 
 double FixAdaptiveTimeStep::compute_scalar() { return update->dt; }
 
+void *FixAdaptiveTimeStep::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "pd") == 0) return &pd_safety;
+  if (strcmp(name, "contact") == 0) return &contact_steps;
+  return nullptr;
+}
+
 double FixAdaptiveTimeStep::compute_vector(int n)
 {
   if (n == 0) return update->dt;
   if (n == 1) return limit;
-  return elapsed_time();
+  if (n == 2) return elapsed_time();
+  // Progress towards until, and the wall time left at the pace of this run so far: a run of
+  // ceil(T / dtmin) steps ended by until makes LAMMPS's own cpuremain meaningless. Each rank
+  // reports its own clock, as cpuremain does.
+  if (stop_time < 0.0) return 0.0;
+  const double now = elapsed_time(), share = now >= stop_time ? 1.0 : now / stop_time;
+  if (n == 3) return share;
+  const double done = now - run_start_time;
+  if (!(done > 0.0) || share >= 1.0) return 0.0;
+  return (platform::walltime() - run_start_wall) * (stop_time - now) / done;
 }
 
 }    // namespace PDEM

@@ -23,8 +23,12 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
+  // "pd" and "contact": the safety factor and the steps per contact, 0 when that criterion is off
+  // (the pair styles ask before warning about a step that the fix may not be limiting).
+  void *extract(const char *, int &) override;
 
-  // Which limit set the last step (thermo f_ID[2]).
+  // Global vector: [1] dt, [2] which limit set it, [3] elapsed time, [4] share of `until` reached,
+  // [5] estimated wall seconds until `until` (0 without until). Which limit set the last step:
   enum Limit { NONE = 0, PD = 1, CONTACT = 2, DISPLACEMENT = 3, DTMAX = 4, DTMIN = 5 };
 
  private:
@@ -38,6 +42,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   // It replaces 'fix halt 1 v_time >= T', which would schedule the energy computes for every step.
   double stop_time = -1.0;
   bool stopped_run = false;
+  double run_start_wall = 0.0, run_start_time = 0.0;    // this run's start: wall clock, elapsed time
   int limit = NONE;
   double last_wanted = 0.0;        // the step the criteria asked for, before clamping
   LAMMPS_NS::bigint dtmin_hits = 0;

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <regex>
@@ -35,6 +36,38 @@ namespace PDEM {
 
 namespace {
 
+// HDF5 prints its own error stack to stderr when a call fails. Opening or creating the file is the
+// failure a user meets (a wrong path, a directory of that name), and the fix reports it itself,
+// naming the file: the stack is silenced around those calls only (and restored after: other HDF5
+// users in the process keep theirs; a failed write later still prints HDF5's diagnosis).
+class QuietHdf5 {
+ public:
+  QuietHdf5()
+  {
+    H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, handler, data); }
+  QuietHdf5(const QuietHdf5 &) = delete;
+  QuietHdf5 &operator=(const QuietHdf5 &) = delete;
+
+ private:
+  H5E_auto2_t handler = nullptr;
+  void *data = nullptr;
+};
+
+hid_t open_file(const std::string &path, unsigned flags)
+{
+  const QuietHdf5 quiet;
+  return H5Fopen(path.c_str(), flags, H5P_DEFAULT);
+}
+
+hid_t create_file(const std::string &path)
+{
+  const QuietHdf5 quiet;
+  return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+}
+
 bool file_exists(const std::string &path)
 {
   struct stat info;
@@ -46,19 +79,22 @@ std::string group_name(bigint step) { return fmt::format("step_{:012d}", step); 
 // Per-point record layout in the gather buffer.
 constexpr int base_values = 1 + 1 + 3 + 3 + 3 + 3 + 1 + 1 + 1;    // id, type, x0, x, u, v, damage, mass, volume
 
-// Writes an n x cols dataset of doubles or 64-bit integers, chunked and compressed (HDF5 needs a
-// non-empty chunk, so an empty snapshot is written contiguous).
-template <class T> void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hsize_t cols)
+// Writes an n x cols dataset of doubles or 64-bit integers (one-dimensional when cols is 1, unless
+// two_d), chunked and compressed; integers byte-shuffled first, which lets deflate take the runs of
+// zero high bytes (HDF5 needs a non-empty chunk, so an empty snapshot is written contiguous).
+template <class T>
+void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hsize_t cols, bool two_d = false)
 {
   const hid_t type = std::is_same<T, double>::value ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG;
   const hsize_t n = data.size() / cols;
   const hsize_t dims[2] = {n, cols};
-  const int rank = cols > 1 ? 2 : 1;
+  const int rank = (cols > 1 || two_d) ? 2 : 1;
   hid_t space = H5Screate_simple(rank, dims, nullptr);
   hid_t props = H5Pcreate(H5P_DATASET_CREATE);
   if (n > 0) {
     const hsize_t chunk[2] = {std::min<hsize_t>(n, 65536), cols};
     H5Pset_chunk(props, rank, chunk);
+    if (!std::is_same<T, double>::value) H5Pset_shuffle(props);
     H5Pset_deflate(props, 4);
   }
   hid_t set = H5Dcreate2(group, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT);
@@ -92,22 +128,22 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
                       "[threshold phi] [last yes|no] [fields c_ID v_name f_ID[k] ...] [globals c_ID[k] v_name ...]'");
   nevery = positive_int(arg[3]);
   if (nevery < 1)
-    error->all(FLERR, "fix pdem/damage: N (every how many steps) must be a positive integer, got '{}'", arg[3]);
+    error->all(FLERR, "fix {}: N (every how many steps) must be a positive integer, got '{}'", style, arg[3]);
   file = arg[4];
   if (!utils::strmatch(file, "\\.h5$") && !utils::strmatch(file, "\\.hdf5$"))
-    error->all(FLERR, "fix pdem/damage: the file name must end in .h5 or .hdf5, got '{}'", file);
+    error->all(FLERR, "fix {}: the file name must end in .h5 or .hdf5, got '{}'", style, file);
   xdmf_file = file.substr(0, file.rfind('.')) + ".xmf";
 
   for (int iarg = 5; iarg < narg; iarg++) {
     const std::string key = arg[iarg];
     if (key == "threshold") {
       if (iarg + 1 >= narg || !utils::is_double(arg[iarg + 1]))
-        error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1)");
+        error->all(FLERR, "fix {}: keyword threshold expects a damage value in [0,1)", style);
       threshold = text_to_double(arg[++iarg]);
       if (!(threshold >= 0.0 && threshold < 1.0))
-        error->all(FLERR, "fix pdem/damage: keyword threshold expects a damage value in [0,1), got {}", threshold);
+        error->all(FLERR, "fix {}: keyword threshold expects a damage value in [0,1), got {}", style, threshold);
     } else if (key == "last") {
-      last_snapshot = ArgReader{error, lmp, "fix pdem/damage"}.yes_no(narg, arg, iarg);
+      last_snapshot = ArgReader{error, lmp, std::string("fix ") + style}.yes_no(narg, arg, iarg);
       iarg++;
     } else if (key == "fields" || key == "globals") {
       // Names up to the next keyword: per-atom fields, or global values written as attributes.
@@ -117,7 +153,7 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
         const std::string name = arg[iarg];
         static const std::regex form("[cfv]_[A-Za-z0-9_]+(\\[[1-9][0-9]*\\])?");
         if (!std::regex_match(name, form))
-          error->all(FLERR, "fix pdem/damage: {} name '{}' must be c_ID, f_ID or v_name, with an optional [column]",
+          error->all(FLERR, "fix {}: {} name '{}' must be c_ID, f_ID or v_name, with an optional [column]", style,
                      global ? "global" : "field", name);
         Field f;
         f.label = name;
@@ -126,18 +162,18 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
         f.id = name.substr(2, bracket == std::string::npos ? std::string::npos : bracket - 2);
         f.column = bracket == std::string::npos ? 0 : positive_int(name.substr(bracket + 1, name.size() - bracket - 2));
         if (bracket != std::string::npos && f.column < 1)
-          error->all(FLERR, "fix pdem/damage: the column of {} name '{}' is too large", global ? "global" : "field", name);
+          error->all(FLERR, "fix {}: the column of {} name '{}' is too large", style, global ? "global" : "field", name);
         (global ? globals : fields).push_back(f);
       }
-      if (iarg == first) error->all(FLERR, "fix pdem/damage: keyword {} needs at least one name", key);
+      if (iarg == first) error->all(FLERR, "fix {}: keyword {} needs at least one name", style, key);
       iarg--;
     } else {
-      error->all(FLERR, "fix pdem/damage: unknown keyword '{}' (known: threshold last fields globals)", key);
+      error->all(FLERR, "fix {}: unknown keyword '{}' (known: threshold last fields globals)", style, key);
     }
   }
   if (!atom->vfrac_flag)
-    error->all(FLERR, "fix pdem/damage needs the reference positions of atom style peri: use 'atom_style peri' or "
-                      "'atom_style hybrid sphere peri'");
+    error->all(FLERR, "fix {} needs the reference positions of atom style peri: use 'atom_style peri' or "
+                      "'atom_style hybrid sphere peri'", style);
 }
 
 int FixDamageOutput::setmask() { return END_OF_STEP | POST_RUN; }
@@ -150,30 +186,52 @@ void FixDamageOutput::post_run()
 
 void FixDamageOutput::init()
 {
+  // Two fixes on one file would interleave their snapshots, and each rewrite the sidecar with its
+  // own half of them.
+  // (out.h5 and out.hdf5 share the sidecar out.xmf.)
+  const auto normal = [](const std::string &path) { return std::filesystem::absolute(path).lexically_normal(); };
+  for (Fix *fix : modify->get_fix_list()) {
+    const auto *other = dynamic_cast<const FixDamageOutput *>(fix);
+    if (!other || other == this) continue;
+    if (normal(other->file) == normal(file) || normal(other->xdmf_file) == normal(xdmf_file))
+      error->all(FLERR, "fix {} {}: fix {} writes {} too (or its sidecar {}); give each fix {} its own file", style,
+                 id, other->id, other->file, other->xdmf_file, style);
+  }
+  // The sidecar must be writable before the first snapshot: a directory of its name, or a folder
+  // without write access, would leave the HDF5 file without its index.
+  int sidecar_writable = 1;
+  if (comm->me == 0) {
+    std::error_code ec;
+    sidecar_writable = !std::filesystem::is_directory(xdmf_file, ec) && std::ofstream(xdmf_file, std::ios::app).good();
+  }
+  MPI_Bcast(&sidecar_writable, 1, MPI_INT, 0, world);
+  if (!sidecar_writable)
+    error->all(FLERR, "fix {}: cannot write its XDMF sidecar {} (a directory of that name, or no write access)",
+               style, xdmf_file);
   for (const Field &g : globals) check_global(g);
   for (const Field &f : fields) {
     if (f.kind == 'c') {
       Compute *c = modify->get_compute_by_id(f.id);
-      if (!c) error->all(FLERR, "fix pdem/damage: field {}: no compute with ID {}", f.label, f.id);
-      if (!c->peratom_flag) error->all(FLERR, "fix pdem/damage: field {}: compute {} has no per-atom data", f.label, f.id);
+      if (!c) error->all(FLERR, "fix {}: field {}: no compute with ID {}", style, f.label, f.id);
+      if (!c->peratom_flag) error->all(FLERR, "fix {}: field {}: compute {} has no per-atom data", style, f.label, f.id);
       if ((f.column == 0) != (c->size_peratom_cols == 0) || f.column > c->size_peratom_cols)
-        error->all(FLERR, "fix pdem/damage: field {}: compute {} has {} per-atom columns", f.label, f.id,
+        error->all(FLERR, "fix {}: field {}: compute {} has {} per-atom columns", style, f.label, f.id,
                    c->size_peratom_cols);
     } else if (f.kind == 'f') {
       Fix *fx = modify->get_fix_by_id(f.id);
-      if (!fx) error->all(FLERR, "fix pdem/damage: field {}: no fix with ID {}", f.label, f.id);
-      if (!fx->peratom_flag) error->all(FLERR, "fix pdem/damage: field {}: fix {} has no per-atom data", f.label, f.id);
+      if (!fx) error->all(FLERR, "fix {}: field {}: no fix with ID {}", style, f.label, f.id);
+      if (!fx->peratom_flag) error->all(FLERR, "fix {}: field {}: fix {} has no per-atom data", style, f.label, f.id);
       if ((f.column == 0) != (fx->size_peratom_cols == 0) || f.column > fx->size_peratom_cols)
-        error->all(FLERR, "fix pdem/damage: field {}: fix {} has {} per-atom columns", f.label, f.id,
+        error->all(FLERR, "fix {}: field {}: fix {} has {} per-atom columns", style, f.label, f.id,
                    fx->size_peratom_cols);
       if (nevery % fx->peratom_freq)
-        error->all(FLERR, "fix pdem/damage: field {}: fix {} is not computed every {} steps", f.label, f.id, nevery);
+        error->all(FLERR, "fix {}: field {}: fix {} is not computed every {} steps", style, f.label, f.id, nevery);
     } else {
       const int ivar = input->variable->find(f.id.c_str());
-      if (ivar < 0) error->all(FLERR, "fix pdem/damage: field {}: no variable {}", f.label, f.id);
+      if (ivar < 0) error->all(FLERR, "fix {}: field {}: no variable {}", style, f.label, f.id);
       if (!input->variable->atomstyle(ivar))
-        error->all(FLERR, "fix pdem/damage: field {}: variable {} is not atom-style", f.label, f.id);
-      if (f.column) error->all(FLERR, "fix pdem/damage: field {}: a variable takes no [column]", f.label);
+        error->all(FLERR, "fix {}: field {}: variable {} is not atom-style", style, f.label, f.id);
+      if (f.column) error->all(FLERR, "fix {}: field {}: a variable takes no [column]", style, f.label);
     }
   }
 }
@@ -184,28 +242,28 @@ void FixDamageOutput::check_global(const Field &g) const
 {
   if (g.kind == 'c') {
     Compute *c = modify->get_compute_by_id(g.id);
-    if (!c) error->all(FLERR, "fix pdem/damage: global {}: no compute with ID {}", g.label, g.id);
+    if (!c) error->all(FLERR, "fix {}: global {}: no compute with ID {}", style, g.label, g.id);
     if (g.column == 0 && !c->scalar_flag)
-      error->all(FLERR, "fix pdem/damage: global {}: compute {} has no global scalar", g.label, g.id);
+      error->all(FLERR, "fix {}: global {}: compute {} has no global scalar", style, g.label, g.id);
     if (g.column > 0 && (!c->vector_flag || g.column > c->size_vector))
-      error->all(FLERR, "fix pdem/damage: global {}: compute {} has no global vector element {}", g.label, g.id,
+      error->all(FLERR, "fix {}: global {}: compute {} has no global vector element {}", style, g.label, g.id,
                  g.column);
   } else if (g.kind == 'f') {
     Fix *fx = modify->get_fix_by_id(g.id);
-    if (!fx) error->all(FLERR, "fix pdem/damage: global {}: no fix with ID {}", g.label, g.id);
+    if (!fx) error->all(FLERR, "fix {}: global {}: no fix with ID {}", style, g.label, g.id);
     if (g.column == 0 && !fx->scalar_flag)
-      error->all(FLERR, "fix pdem/damage: global {}: fix {} has no global scalar", g.label, g.id);
+      error->all(FLERR, "fix {}: global {}: fix {} has no global scalar", style, g.label, g.id);
     if (g.column > 0 && (!fx->vector_flag || g.column > fx->size_vector))
-      error->all(FLERR, "fix pdem/damage: global {}: fix {} has no global vector element {}", g.label, g.id,
+      error->all(FLERR, "fix {}: global {}: fix {} has no global vector element {}", style, g.label, g.id,
                  g.column);
     if (nevery % fx->global_freq)
-      error->all(FLERR, "fix pdem/damage: global {}: fix {} is not computed every {} steps", g.label, g.id, nevery);
+      error->all(FLERR, "fix {}: global {}: fix {} is not computed every {} steps", style, g.label, g.id, nevery);
   } else {
     const int ivar = input->variable->find(g.id.c_str());
-    if (ivar < 0) error->all(FLERR, "fix pdem/damage: global {}: no variable {}", g.label, g.id);
+    if (ivar < 0) error->all(FLERR, "fix {}: global {}: no variable {}", style, g.label, g.id);
     if (!input->variable->equalstyle(ivar))
-      error->all(FLERR, "fix pdem/damage: global {}: variable {} is not equal-style", g.label, g.id);
-    if (g.column) error->all(FLERR, "fix pdem/damage: global {}: a variable takes no [column]", g.label);
+      error->all(FLERR, "fix {}: global {}: variable {} is not equal-style", style, g.label, g.id);
+    if (g.column) error->all(FLERR, "fix {}: global {}: a variable takes no [column]", style, g.label);
   }
 }
 
@@ -233,8 +291,8 @@ void FixDamageOutput::setup(int)
   // A run that starts past step 0 (after read_restart) appends; a run from step 0 starts the file.
   if (comm->me == 0 && snapshots.empty()) {
     if (update->ntimestep > 0 && file_exists(file)) {
-      hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-      if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot open {} to append to it", file);
+      hid_t h5 = open_file(file, H5F_ACC_RDWR);
+      if (h5 < 0) error->one(FLERR, "fix {}: cannot open {} to append to it", style, file);
       H5Literate(h5, H5_INDEX_NAME, H5_ITER_INC, nullptr,
                  [](hid_t root, const char *name, const H5L_info_t *, void *data) -> herr_t {
                    auto *list = static_cast<std::vector<std::pair<bigint, int>> *>(data);
@@ -258,8 +316,8 @@ void FixDamageOutput::setup(int)
                                      [&](const auto &s) { return s.first > update->ntimestep; }),
                       snapshots.end());
     } else {
-      hid_t h5 = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-      if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot create {}", file);
+      hid_t h5 = create_file(file);
+      if (h5 < 0) error->one(FLERR, "fix {}: cannot create {}", style, file);
       H5Fclose(h5);
     }
   }
@@ -358,8 +416,8 @@ void FixDamageOutput::write_snapshot()
     for (int f = 0; f < nfields; f++) extras[f][k] = p[base_values + f];
   }
 
-  hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (h5 < 0) error->one(FLERR, "fix pdem/damage: cannot open {} for writing", file);
+  hid_t h5 = open_file(file, H5F_ACC_RDWR);
+  if (h5 < 0) error->one(FLERR, "fix {}: cannot open {} for writing", style, file);
   const std::string name = group_name(update->ntimestep);
   if (H5Lexists(h5, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(h5, name.c_str(), H5P_DEFAULT);
   hid_t group = H5Gcreate2(h5, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -377,6 +435,11 @@ void FixDamageOutput::write_snapshot()
   write_dataset(group, "damage", damage, 1);
   write_dataset(group, "mass", mass, 1);
   write_dataset(group, "volume", volume, 1);
+  // The point cloud's cells, one vertex each (n x 1): readers that take an XDMF topology only with
+  // its connectivity (meshio) need them; ParaView does not.
+  std::vector<long long> vertices(n);
+  std::iota(vertices.begin(), vertices.end(), 0LL);
+  write_dataset(group, "vertex", vertices, 1, true);
   for (int f = 0; f < nfields; f++) write_dataset(group, fields[f].label.c_str(), extras[f], 1);
   H5Gclose(group);
   // Flushed and closed at every snapshot: a killed run keeps everything written so far.
@@ -396,9 +459,10 @@ void FixDamageOutput::write_xdmf() const
 {
   const std::string h5name = file.substr(file.find_last_of('/') + 1);
   std::ofstream out(xdmf_file);
+  if (!out) error->one(FLERR, "fix {}: cannot write the XDMF sidecar {} of {}", style, xdmf_file, file);
   out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
       << "  <Grid Name=\"pdem\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t h5 = open_file(file, H5F_ACC_RDONLY);
   for (const auto &[step, n] : snapshots) {
     const std::string name = group_name(step);
     double time = 0.0;
@@ -407,13 +471,22 @@ void FixDamageOutput::write_xdmf() const
       H5Aread(attr, H5T_NATIVE_DOUBLE, &time);
       H5Aclose(attr);
     }
+    // Snapshots written before the vertex dataset existed (a file appended to) keep the bare form.
+    auto topology = [&](const std::string &group, int count) {
+      if (h5 < 0 || H5Lexists(h5, (group + "/vertex").c_str(), H5P_DEFAULT) <= 0)
+        return fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", count);
+      return fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{0}\" NodesPerElement=\"1\">"
+                         "<DataItem Dimensions=\"{0} 1\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{1}:/{2}/vertex"
+                         "</DataItem></Topology>\n",
+                         count, h5name, group);
+    };
     auto item = [&](const std::string &dataset, int cols, const char *number) {
       return fmt::format("<DataItem Dimensions=\"{}{}\" NumberType=\"{}\" Precision=\"8\" Format=\"HDF\">{}:/{}/{}"
                          "</DataItem>",
                          n, cols > 1 ? " " + std::to_string(cols) : "", number, h5name, name, dataset);
     };
     out << fmt::format("   <Grid Name=\"{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n", name, time)
-        << fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n)
+        << topology(name, n)
         << "    <Geometry GeometryType=\"XYZ\">" << item("x", 3, "Float") << "</Geometry>\n";
     auto attribute = [&](const std::string &label, const std::string &dataset, int cols, const char *number) {
       out << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}</Attribute>\n", label,

@@ -1,6 +1,6 @@
 // Hertz–Mindlin contact law between two spheres (or a sphere and a flat), header-only.
 //
-// Physics: shared/docs/physics.md §3.  Normal force: Hertz (1882); tangential no-slip
+// Physics: doc/theory.md section 3.  Normal force: Hertz (1882); tangential no-slip
 // stiffness: Mindlin (1949); Coulomb cap; damping of the "Hertz dashpot" kind C = psi sqrt(m* K)
 // with the damping ratio taken from a coefficient of restitution (Tsuji, Tanaka & Ishida 1992,
 // Powder Technol. 71:239; the 2 sqrt(5/6) form as used by Thornton et al. 2013, Powder Technol.
@@ -16,8 +16,6 @@
 //   * v_n = (v_i − v_j)·n is the normal SEPARATION rate (v_n = −dD/dt): negative while the
 //     spheres approach.  The damped normal force on i along +n is F = F_el − C_n v_n, so the
 //     dashpot pushes apart while approaching (v_n < 0) and pulls while separating.
-//     (physics.md writes "F_n − C_n v_n, v_n = closing rate"; the minus sign is dissipative only
-//     if v_n is read as the separation rate, which is what is implemented here.)
 //   * Forces returned are forces ON i.  The force on j is exactly the negative.
 //   * Tangential history D_t (3 doubles) is the tangential displacement of i relative to j at
 //     the contact point.  The copy that j would keep for the same pair is exactly −D_t.
@@ -70,7 +68,7 @@ inline double symmetric_sum_of_products(double a, double x, double b, double y)
   return b * y + a * x;
 }
 
-// ---- effective properties (physics.md §3) --------------------------------------------------
+// ---- effective properties (doc/theory.md 3.2) -------------------------------------------------
 // All are symmetric in i, j bitwise: each is built from commutative + and *.
 
 // 1/E* = (1 − nu_i²)/E_i + (1 − nu_j²)/E_j.  E = inf (rigid body) contributes 0.
@@ -104,7 +102,7 @@ inline double effective_mass(double m_i, double m_j) { return harmonic_pair(m_i,
 
 // Damping ratio of the Hertz dashpot C = psi sqrt(m* K_n) for a coefficient of restitution e:
 //   psi = 2 sqrt(5/6) (−ln e) / sqrt(pi² + ln² e)
-// (Tsuji et al. 1992 form with the linear-dashpot beta = ln e / sqrt(ln² e + pi²); physics.md §3).
+// (Tsuji et al. 1992 form with the linear-dashpot beta = ln e / sqrt(ln² e + pi²); doc/theory.md 3.4).
 // The resulting restitution is independent of impact speed (the damped Hertz equation has no
 // velocity scale) and equals e when the contact ends at D = 0, i.e. when the normal force may
 // turn tensile at the end of the contact (AllowTensile = true below).  With the default clamp
@@ -120,7 +118,7 @@ inline double damping_ratio_from_restitution(double e)
   return 2.0 * std::sqrt(5.0 / 6.0) * (-l) / std::sqrt(pi * pi + l * l);
 }
 
-// ---- elastic Hertz impact, closed form (Johnson 1985 §11.1; physics.md §3) ------------------
+// ---- elastic Hertz impact, closed form (Johnson 1985 §11.1; doc/theory.md 3.12) -------------
 // For two bodies approaching at relative normal speed v, no damping, no friction.
 
 inline double hertz_max_overlap(double m_star, double E_star, double R_star, double v)
@@ -143,7 +141,7 @@ inline double hertz_max_force(double E_star, double R_star, double D_max)
 
 // t_c = 2.9433 D_max / v; the constant is 2 ∫_0^1 dx / sqrt(1 − x^{5/2})
 //   = 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) = 2.9432752 (energy integral of the Hertz impact).
-// Useful for the time-step limit dt <= t_c / N (physics.md §4).
+// fix pdem/adapt resolves a contact half period pi sqrt(m*/K_n) instead (doc/theory.md 4.2).
 inline double hertz_contact_time(double m_star, double E_star, double R_star, double v)
 {
   return 2.9432751843247 * hertz_max_overlap_per_speed(m_star, E_star, R_star, v);
@@ -275,6 +273,15 @@ inline NormalForce hertz_normal(const ContactPair &p, double D, double v_n)
   return r;
 }
 
+// Normal stiffness K_n = dF_el/dD = 2 E* sqrt(R* D) (rolling resistance and time steps use it).
+inline double hertz_normal_stiffness(const ContactPair &p, double D) { return p.kn_pref * std::sqrt(D); }
+
+// Elastic energy of the normal spring, the work of F_el from 0 to D: 2/5 F_el D.
+inline double hertz_elastic_energy(const ContactPair &p, double D)
+{
+  return 0.4 * (4.0 / 3.0) * p.E_star * std::sqrt(p.R_star) * D * std::sqrt(D) * D;
+}
+
 // ---- tangential (Mindlin no-slip stiffness + Coulomb cap) -----------------------------------
 
 // Step (a): bring an old history vector into the current tangent plane (normal n), keeping its
@@ -294,6 +301,13 @@ inline void rotate_history_into_plane(double h[3], const double n[3])
   }
   const double s = std::sqrt(h2 / t2);
   for (int k = 0; k < 3; ++k) h[k] = t[k] * s;
+}
+
+// Energy of the tangential spring, 1/2 K_t |D_t|^2 with K_t = 8 G* sqrt(R* D) at the current
+// overlap (the stored displacement D_t is the contact history).
+inline double mindlin_spring_energy(const ContactPair &p, double D, const double D_t[3])
+{
+  return 0.5 * p.kt_pref * std::sqrt(D) * dot3(D_t, D_t);
 }
 
 // Steps (a)–(d) for one time step.  history: tangential displacement D_t (in/out).

@@ -1,9 +1,11 @@
 #include "pd/pair_pdem_pmb.h"
 
+#include "common/adaptive_step.h"
 #include "common/dispatch.h"
 #include "common/global_restart.h"
 #include "common/parse.h"
 #include "common/profile.h"
+#include "common/virial.h"
 #include "laws/pmb.h"
 #include "pd/fix_pdem_bonds.h"
 
@@ -32,9 +34,7 @@ using namespace LAMMPS_NS;
 namespace PDEM {
 
 namespace {
-constexpr double not_given = std::numeric_limits<double>::quiet_NaN();
 constexpr double unbounded = std::numeric_limits<double>::infinity();
-bool given(double v) { return !std::isnan(v); }
 // Masses and volumes come from decks with a handful of digits; tolerate that, not a factor.
 constexpr double mass_tolerance = 1.0e-6;
 }    // namespace
@@ -177,10 +177,7 @@ void PairPMB::coeff(int narg, char **arg)
   if (given(yield) && given(s0) && yield >= s0)
     error->all(FLERR, "pair_coeff (pdem/pmb): yield stretch {} must be below the critical stretch s0 {}", yield, s0);
 
-  bool covers_diagonal = false;
-  for (int i = ilo; i <= ihi; i++)
-    for (int j = std::max(jlo, i); j <= jhi; j++) covers_diagonal |= (i == j);
-  if (given(rho) && !covers_diagonal)
+  if (given(rho) && !covers_diagonal(ilo, ihi, jlo, jhi))
     error->all(FLERR, "pair_coeff (pdem/pmb): rho is a property of one type; give it with pair_coeff I I");
 
   int count = 0;
@@ -405,11 +402,11 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   // millions of bonds); rows tally theirs, and the few bonds left to the list with them, per bond.
   constexpr bool VIRIAL_PER_BOND = ROWS;
   if (TALLY == int(Tally::global) && want_virial && !VIRIAL_PER_BOND) force_before.assign(f, f + 3 * nlocal);
-  double *const point_s0 = atom->s0;
+  double *const point_raise = atom->s0;    // alpha: each point's critical-stretch raise, kept in atom style peri's s0
   if (ALPHA) {
-    s0_next.assign(nlocal, -HUGE_VAL);
+    raise_next.assign(nlocal, -HUGE_VAL);
     double *raise_used = bonds->point_values(raise_column);
-    for (int i = 0; i < nlocal; i++) raise_used[i] = point_s0[i];
+    for (int i = 0; i < nlocal; i++) raise_used[i] = point_raise[i];
   }
   if (PLASTIC) plastic_sets_unsaved = true;
 
@@ -424,7 +421,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
   ListedBond *const walk = ROWS ? rest_copies.data() : list;
   // A point's bonds in two passes: their geometry first (partner loads and square roots, no
   // branches, so that the CPU overlaps them across bonds), then the bond law. In one pass the
-  // loop waited on each bond's load and square root in turn: 15 ns per bond against 2.8 in rows.
+  // loop waited on each bond's load and square root in turn (doc/performance.md section 11).
   const int widest = bonds->max_partners;    // a point lists at most its family
   bond_geometry.resize(5 * static_cast<size_t>(widest));
   double *const gdx = bond_geometry.data(), *const gdy = gdx + widest, *const gdz = gdy + widest,
@@ -444,8 +441,8 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
       gs[g] = laws::stretch_from_inverse(r, own[g].inv_ref_length);
     }
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    // i's next raise in a register: the stores to s0_next[j] (j != i) would otherwise reload it.
-    double raise_next_i = ALPHA ? s0_next[i] : 0.0;
+    // i's next raise in a register: the stores to raise_next[j] (j != i) would otherwise reload it.
+    double raise_next_i = ALPHA ? raise_next[i] : 0.0;
     for (int q = first[i]; q < end; q++) {
       const int b = ROWS ? rest[q] : q;
       ListedBond &bond = walk[q];
@@ -455,8 +452,8 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
         if (bond.stiffness_length == 0.0) continue;    // broken
         const double raise = laws::compression_raise(alpha[type[i]][type[j]], s);
         raise_next_i = std::max(raise_next_i, raise);
-        if (bond.slot_j != ghost_slot) s0_next[j] = std::max(s0_next[j], raise);
-        if (laws::bond_breaks(s, laws::raised_limit(bond.crit_stretch, point_s0[i], point_s0[j]))) {
+        if (bond.slot_j != ghost_slot) raise_next[j] = std::max(raise_next[j], raise);
+        if (laws::bond_breaks(s, laws::raised_limit(bond.crit_stretch, point_raise[i], point_raise[j]))) {
           break_bond(i, list[b]);
           if (ROWS) bond = list[b];
           continue;
@@ -507,19 +504,18 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
           // Correction of the f.r sum for a bond whose force acts on i only: -1/2 (x_i + x_j) (x) f_b.
           const double fb[3] = {fr * dx, fr * dy, fr * dz};
           const double xs[3] = {xi + x[3 * j], yi + x[3 * j + 1], zi + x[3 * j + 2]};
-          vghost[0] -= 0.5 * xs[0] * fb[0], vghost[1] -= 0.5 * xs[1] * fb[1], vghost[2] -= 0.5 * xs[2] * fb[2];
-          vghost[3] -= 0.5 * xs[0] * fb[1], vghost[4] -= 0.5 * xs[0] * fb[2], vghost[5] -= 0.5 * xs[1] * fb[2];
+          add_outer_product(vghost, xs, fb, -0.5);
         }
       }
     }
     f[3 * i] += fxi;
     f[3 * i + 1] += fyi;
     f[3 * i + 2] += fzi;
-    if (ALPHA) s0_next[i] = raise_next_i;
+    if (ALPHA) raise_next[i] = raise_next_i;
   }
   // A point without intact bonds keeps no limit (nothing is left to break).
   if (ALPHA) {
-    for (int i = 0; i < nlocal; i++) point_s0[i] = s0_next[i] > -HUGE_VAL ? s0_next[i] : HUGE_VAL;
+    for (int i = 0; i < nlocal; i++) point_raise[i] = raise_next[i] > -HUGE_VAL ? raise_next[i] : HUGE_VAL;
   }
   if (!ENERGY) return;
   if (eflag_global) eng_vdwl += energy_sum;
@@ -531,8 +527,7 @@ template <int TALLY, bool PLASTIC, bool ALPHA, bool ROWS> void PairPMB::eval()
         const double *xi = &x[3 * i];
         const double df[3] = {f[3 * i] - force_before[3 * i], f[3 * i + 1] - force_before[3 * i + 1],
                               f[3 * i + 2] - force_before[3 * i + 2]};
-        virial[0] += xi[0] * df[0], virial[1] += xi[1] * df[1], virial[2] += xi[2] * df[2];
-        virial[3] += xi[0] * df[1], virial[4] += xi[0] * df[2], virial[5] += xi[1] * df[2];
+        add_outer_product(virial, xi, df);
       }
     }
   }
@@ -549,7 +544,7 @@ void PairPMB::raises_for_setup()
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const tagint *tag = atom->tag;
   const double *x = atom->x[0];
-  double *point_s0 = atom->s0;
+  double *point_raise = atom->s0;    // as in eval()
   std::vector<int> by_tag(last_eval_tags.size());
   std::iota(by_tag.begin(), by_tag.end(), 0);
   std::sort(by_tag.begin(), by_tag.end(), [&](int a, int b) { return last_eval_tags[a] < last_eval_tags[b]; });
@@ -560,13 +555,13 @@ void PairPMB::raises_for_setup()
     if (it == by_tag.end() || last_eval_tags[*it] != tag[i]) return false;
     return std::equal(x + 3 * i, x + 3 * i + 3, last_eval_x.begin() + 3 * *it);
   };
-  setup_raise.assign(point_s0, point_s0 + nall);
+  setup_raise.assign(point_raise, point_raise + nall);
   for (int i = 0; i < nlocal; i++)
-    if (unmoved(i)) setup_raise[i] = std::max(point_s0[i], bonds->point_values(raise_column)[i]);
+    if (unmoved(i)) setup_raise[i] = std::max(point_raise[i], bonds->point_values(raise_column)[i]);
   comm_forward = 1;
   forward_values = &setup_raise;
   comm->forward_comm(this);
-  std::copy(setup_raise.begin(), setup_raise.begin() + nall, point_s0);
+  std::copy(setup_raise.begin(), setup_raise.begin() + nall, point_raise);
   bonds->restored = false;
 }
 
@@ -591,6 +586,7 @@ void PairPMB::compute(int eflag, int vflag)
     bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
   }
 
+  if (update->setupflag && update->whichflag == 1) warn_if_step_unstable();    // a run, not minimize
   if (any_alpha && update->setupflag) raises_for_setup();
   pvector[0] = rows_active ? static_cast<double>(row_bonds.nbonds) : 0.0;
   pvector[1] = mixed_precision ? pvector[0] : 0.0;
@@ -641,6 +637,22 @@ void PairPMB::for_each_intact_bond(const std::function<void(const BondView &)> &
       view.force_per_length = laws::bond_force_per_length(bond.stiffness_length * bond.inv_ref_length, s, r);
       visit(view);
     }
+}
+
+// A fixed time step above the PD stability limit makes a body shatter by itself before anything
+// touches it: warned once per simulation, at the set-up of a run in which no fix pdem/adapt with
+// its pd criterion keeps the step below the limit. Collective.
+void PairPMB::warn_if_step_unstable()
+{
+  if (warned_unstable_step || adaptive_step_limits(modify, "pd")) return;
+  const double limit = stable_time_step();
+  if (!(update->dt > limit)) return;
+  warned_unstable_step = true;
+  if (comm->me == 0)
+    error->warning(FLERR, "pair pdem/pmb: timestep {:.6g} is above the PD stability limit {:.6g} (Silling-Askari, "
+                          "the stiffest point's bonds): the bodies will break up by themselves. Use a timestep of "
+                          "at most {:.3g} (0.8 of the limit) or fix pdem/adapt",
+                   update->dt, limit, 0.8 * limit);
 }
 
 double PairPMB::stable_time_step()

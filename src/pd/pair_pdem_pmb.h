@@ -79,7 +79,7 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   double **micromodulus = nullptr, **crit_stretch = nullptr, **yield_stretch = nullptr, **alpha = nullptr;
   bool any_plastic = false, any_alpha = false;
   int plastic_column = -1, raise_column = -1;    // their state in FixBonds (bond and point columns)
-  std::vector<double> s0_next;    // per local point: next step's compression raise (alpha only)
+  std::vector<double> raise_next;    // per local point: next step's compression raise (alpha only)
   // alpha: positions of the local points at the last evaluation, to tell a setup evaluation that
   // repeats it (nothing moved) from one at a new state; see raises_for_setup().
   std::vector<LAMMPS_NS::tagint> last_eval_tags;
@@ -112,7 +112,7 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   std::vector<int> row_of_point;    // row numbering -> the row whose bonds start there, or -1
   std::vector<int> rest_first, rest_bonds;    // per local atom: its listed bonds outside rows
   // Copies of those bonds, contiguous: through rest_bonds they are a sparse walk over the whole
-  // list (a cache miss per bond, 20% of the step on the benchmark cylinder). The list stays the
+  // list (a cache miss per bond; doc/performance.md section 11). The list stays the
   // authority: a bond broken by the rest loop is broken there and copied back; any other change
   // (a step on the list kernels, re-resolved ghost partners) marks the copies stale.
   std::vector<ListedBond> rest_copies;
@@ -129,6 +129,8 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   // body that moved far as a whole keeps its digits.
   double row_shift[3] = {0.0, 0.0, 0.0};
   bool warned_far_from_shift = false;    // once per run
+  bool warned_unstable_step = false;     // once per simulation
+  void warn_if_step_unstable();
   void recentre_rows();
   std::vector<std::pair<int, int>> rows_over_limit;
   // Per row slot: 1 once its listed bond is known broken (or it is a hole), so that the bonds a
@@ -147,7 +149,7 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   std::vector<LAMMPS_NS::tagint> listed_tags;   // local atom IDs when the list was compiled
   std::vector<LAMMPS_NS::imageint> listed_images;
   // (point, index into bond_list) of each listed bond to a ghost: what refresh_ghost_partners()
-  // re-resolves, without walking the whole list (20 ms per re-neighbouring on the benchmark).
+  // re-resolves, without walking the whole list at every re-neighbouring.
   std::vector<std::pair<int, int>> ghost_listed;
   bool list_stale = true;
   LAMMPS_NS::bigint list_generation = 0, breaks_here = 0;    // for stable_time_step()'s cache

@@ -110,7 +110,7 @@ void PairPMB::compile_bond_list()
   first_bond[nlocal] = static_cast<int>(bond_list.size());
   // Each local bond's slot in its partner's family. Families are sorted by partner ID and the
   // points that list a bond to j, taken in ID order, come in that order: a cursor per point walks
-  // its family once (a binary search per bond was a third of this compile).
+  // its family once, instead of a binary search per bond.
   std::vector<int> by_tag(nlocal), cursor(nlocal, 0);
   std::iota(by_tag.begin(), by_tag.end(), 0);
   std::sort(by_tag.begin(), by_tag.end(), [tag](int a, int b) { return tag[a] < tag[b]; });
@@ -197,7 +197,7 @@ int PairPMB::local_index_of(tagint tag) const
 // A partner that no rank's list could find after a reneighbouring is either deleted (fix
 // evaporate, delete_atoms) or beyond the ghost cutoff. A deleted partner's bonds count as broken
 // from now on (the point is gone, so is its share of the family); a partner that still exists is
-// an error, as before. Collective: called on every rank whenever the list may have changed. Costs
+// an error. Collective: called on every rank whenever the list may have changed. Costs
 // one integer reduction unless a partner is missing.
 void PairPMB::resolve_missing_partners()
 {

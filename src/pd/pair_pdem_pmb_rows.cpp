@@ -3,6 +3,7 @@
 #include "pd/pair_pdem_pmb.h"
 
 #include "common/profile.h"
+#include "common/virial.h"
 #include "laws/pmb.h"
 #include "pd/fix_pdem_bonds.h"
 
@@ -131,8 +132,8 @@ void PairPMB::compile_rows(const std::vector<std::pair<int, ListedBond>> &broken
   // the list was compiled): that slot is a hole, a zero intact flag, and a bond to a ghost partner
   // stays in the list. Holes cost as much as bonds in the row loop, so a point joins a row
   // only while at most max_holes of the row's slots are holes, and only with the same constants
-  // at every offset the row already has (5%: on the benchmark cylinder of tools/bench_pmb.py rows
-  // then hold 96.9% of the bonds, with 2.5% holes; 10% and 20% cost more CPU per step). Along a
+  // at every offset the row already has (5%, the cheapest of the limits tried: doc/performance.md
+  // section 11). Along a
   // lattice row of a convex body the offsets are the same for every point, so the points near the
   // surface join the interior's rows.
   constexpr double max_holes = 0.05;
@@ -290,7 +291,7 @@ template <class Real> Real saturated(double v)
 }    // namespace
 
 // The row sweep on copies in row numbering: positions (double) or displacements from the anchors
-// (mixed), forces added back to atom->f, alpha's raises into s0_next.
+// (mixed), forces added back to atom->f, alpha's raises into raise_next.
 template <class Real>
 double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces, bool with_energy, double *virial)
 {
@@ -315,10 +316,10 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
   }
   std::conditional_t<mixed, RowPointsMixed, RowPoints> points{X, Y, Z, FX, FY, FZ};
   if (row_bonds.any_alpha) {
-    Real *raise = Z + n, *raise_next = raise + n;
+    Real *raise = Z + n, *row_raise_next = raise + n;
     for (int k = 0; k < n; k++)
-      raise[k] = saturated<Real>(atom->s0[row_point[k]]), raise_next[k] = -std::numeric_limits<Real>::infinity();
-    points.raise = raise, points.raise_next = raise_next;
+      raise[k] = saturated<Real>(atom->s0[row_point[k]]), row_raise_next[k] = -std::numeric_limits<Real>::infinity();
+    points.raise = raise, points.raise_next = row_raise_next;
   }
   const double energy = row_bond_forces(row_bonds, points, rows_over_limit, with_energy);
   for (int k = 0; k < n; k++) {
@@ -331,14 +332,13 @@ double PairPMB::sweep_rows(std::vector<Real> &coords, std::vector<Real> &forces,
     for (int k = 0; k < n; k++) {
       const double *xi = &x[3 * row_point[k]];
       const double fk[3] = {FX[k], FY[k], FZ[k]};
-      v[0] += xi[0] * fk[0], v[1] += xi[1] * fk[1], v[2] += xi[2] * fk[2];
-      v[3] += xi[0] * fk[1], v[4] += xi[0] * fk[2], v[5] += xi[1] * fk[2];
+      add_outer_product(v, xi, fk);
     }
     for (int c = 0; c < 6; c++) virial[c] += v[c];
   }
   if (row_bonds.any_alpha)
     for (int k = 0; k < n; k++)
-      s0_next[row_point[k]] = std::max(s0_next[row_point[k]], static_cast<double>(points.raise_next[k]));
+      raise_next[row_point[k]] = std::max(raise_next[row_point[k]], static_cast<double>(points.raise_next[k]));
   return energy;
 }
 
@@ -394,7 +394,7 @@ void PairPMB::recentre_rows()
                    update->ntimestep, worst[1], worst[0]);
 }
 
-// The row bonds' forces and energy (and alpha's raises, into s0_next); bonds the row loop found
+// The row bonds' forces and energy (and alpha's raises, into raise_next); bonds the row loop found
 // past their limit are broken through break_bond() as in the list.
 double PairPMB::eval_rows(bool with_energy, double *virial)
 {

@@ -25,7 +25,7 @@ template <class Real> using PointsOf = std::conditional_t<std::is_same_v<Real, f
 // forces on the row's own points go to separate accumulators (a, and ra for alpha's raise) so
 // that the partner updates of small offsets do not alias them; the pointers are restrict so that
 // the compiler vectorises without run-time overlap checks. Returns sum 1/2 k s^2 (0 without
-// WITH_ENERGY: most steps need no energy, and its tally is 5% of the loop); `lost` counts bonds
+// WITH_ENERGY: most steps need no energy, and its tally costs a few percent); `lost` counts bonds
 // that break now. The flags come as Real, 0 or 1, from a buffer in L1 (compilers vectorise a
 // byte-to-double conversion inside this loop badly), and are written back with the break
 // decisions: the caller breaks exactly the bonds whose flag went to 0 (a recomputation could
@@ -162,9 +162,8 @@ template <class Real, bool WITH_ENERGY, bool ALPHA> double sweep_row_portable(PD
 }
 
 #ifdef PDEM_ROWS_X86
-// The same loop for CPUs with AVX2 and FMA. FMA is what pays: on the development machine (AMD
-// Zen 1) the row loop of tools/bench/bond_loop_floor.cpp takes 7.0 ns per bond in SSE2, 5.6 with
-// AVX2 alone and 4.2 with AVX2 + FMA. This file is built with -ffp-contract=fast: each bond's
+// The same loop for CPUs with AVX2 and FMA; FMA is what pays most (doc/performance.md, sections 6
+// and 11). This file is built with -ffp-contract=fast: each bond's
 // force is used once, with opposite signs at its two ends, so the contracted arithmetic keeps
 // momentum to round-off (bonds evaluated from both sides, to ghosts, stay in the general list,
 // which is built without contraction).
@@ -175,14 +174,13 @@ __attribute__((target("avx2,fma"))) double sweep_row_avx2(PDEM_ROW_ARGS(Real))
 }
 
 // AVX-512: the same bond law on whole vectors (8 doubles or 16 floats), the flags as bit masks,
-// with three changes that each paid on a Sapphire Rapids core (benchmark cylinder, double
-// precision, alpha 0.25, row loop per step: AVX2 8.0 ms, these 5.1 ms):
+// with three changes that each paid on a Sapphire Rapids core (doc/performance.md section 11):
 // - 1/r from the 14-bit reciprocal-square-root estimate refined by Newton steps (two in double,
 //   one in float), and the mixed stretch's 1/(r + |xi|) likewise from the reciprocal estimate:
 //   the square root and the divisions share one divider unit, which bounded the loop;
 // - one vector of the row's points at a time through all the row's offsets: their positions and
 //   raises, and their force and raise sums, stay in registers, so that a bond costs the loads and
-//   stores of its partners' values only (0.8 ms of the 5.9 that an offset-by-offset order took);
+//   stores of its partners' values only (an offset-by-offset order reloaded them);
 // - whole vectors also past a row's end (row_padding): their flags are read as 0, and the force
 //   sums take only intact bonds' lanes (merge-masked FMA), so that forces there, whatever the
 //   values read there (inf or NaN included), are written back unchanged, and raises there can

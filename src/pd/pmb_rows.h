@@ -43,7 +43,7 @@ struct RowBonds {
   std::vector<Row> rows;
   std::vector<RowOffset> offsets;
   // Per row slot: 1 for a bond until it breaks, then 0; 0 for a hole. One byte, for either
-  // precision: the sweep reads the flags every step (as doubles, 26 MB on the benchmark cylinder).
+  // precision: the sweep reads the flags every step, and doubles would multiply that traffic by 8.
   std::vector<std::uint8_t> intact;
   long nbonds = 0;               // slots that held a bond when the rows were compiled
   bool any_alpha = false;        // some offset has alpha > 0: the sweep keeps the raises

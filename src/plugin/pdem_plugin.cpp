@@ -22,48 +22,11 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-void *create_pair_pmb(void *lmp) { return new PDEM::PairPMB(static_cast<LAMMPS *>(lmp)); }
-
-void *create_pair_hertz_mindlin(void *lmp) { return new PDEM::PairHertzMindlin(static_cast<LAMMPS *>(lmp)); }
-
-void *create_fix_contacts(void *lmp, int narg, char **arg)
+// LAMMPS's two creator signatures: pair styles take the instance, fixes and computes its arguments too.
+template <class Style> void *create(void *lmp) { return new Style(static_cast<LAMMPS *>(lmp)); }
+template <class Style> void *create(void *lmp, int narg, char **arg)
 {
-  return new PDEM::FixContacts(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_fix_adapt(void *lmp, int narg, char **arg)
-{
-  return new PDEM::FixAdaptiveTimeStep(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_fix_damage(void *lmp, int narg, char **arg)
-{
-  return new PDEM::FixDamageOutput(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_fix_guard(void *lmp, int narg, char **arg)
-{
-  return new PDEM::FixGuard(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_fix_bonds(void *lmp, int narg, char **arg)
-{
-  return new PDEM::FixBonds(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_compute_damage(void *lmp, int narg, char **arg)
-{
-  return new PDEM::ComputeDamageAtom(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_compute_fields(void *lmp, int narg, char **arg)
-{
-  return new PDEM::ComputeFieldsAtom(static_cast<LAMMPS *>(lmp), narg, arg);
-}
-
-void *create_compute_fragments(void *lmp, int narg, char **arg)
-{
-  return new PDEM::ComputeFragments(static_cast<LAMMPS *>(lmp), narg, arg);
+  return new Style(static_cast<LAMMPS *>(lmp), narg, arg);
 }
 
 struct StyleEntry {
@@ -75,23 +38,26 @@ struct StyleEntry {
 };
 
 const StyleEntry pdem_styles[] = {
-    {"pair", "pdem/pmb", "PDEM bond-based PMB peridynamics with damage", create_pair_pmb, nullptr},
+    {"pair", "pdem/pmb", "PDEM bond-based PMB peridynamics with damage", create<PDEM::PairPMB>, nullptr},
     {"fix", "PDEM/BONDS", "PDEM bond families (internal, created by pair pdem/pmb)", nullptr,
-     create_fix_bonds},
+     create<PDEM::FixBonds>},
     {"pair", "pdem/hertz/mindlin", "PDEM Hertz-Mindlin contact with damping, friction, rolling",
-     create_pair_hertz_mindlin, nullptr},
+     create<PDEM::PairHertzMindlin>, nullptr},
     {"fix", "PDEM/CONTACTS", "PDEM contact history (internal, created by pair pdem/hertz/mindlin)", nullptr,
-     create_fix_contacts},
+     create<PDEM::FixContacts>},
     {"fix", "pdem/adapt", "PDEM adaptive time step (PD stability, contact resolution, displacement)", nullptr,
-     create_fix_adapt},
-    {"fix", "pdem/damage", "PDEM damage and field output (HDF5 + XDMF)", nullptr, create_fix_damage},
+     create<PDEM::FixAdaptiveTimeStep>},
+    // pdem/output says what the fix is (an HDF5 + XDMF writer); pdem/damage, its first name, stays.
+    {"fix", "pdem/output", "PDEM damage and field output (HDF5 + XDMF)", nullptr, create<PDEM::FixDamageOutput>},
+    {"fix", "pdem/damage", "PDEM damage and field output (HDF5 + XDMF), also named pdem/output", nullptr,
+     create<PDEM::FixDamageOutput>},
     {"fix", "pdem/guard", "PDEM guard: stop on non-finite positions, velocities or forces", nullptr,
-     create_fix_guard},
-    {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create_compute_damage},
+     create<PDEM::FixGuard>},
+    {"compute", "pdem/damage/atom", "PDEM per-point damage", nullptr, create<PDEM::ComputeDamageAtom>},
     {"compute", "pdem/fields/atom", "PDEM per-point deformation gradient, strain, stress, contact force", nullptr,
-     create_compute_fields},
+     create<PDEM::ComputeFieldsAtom>},
     {"compute", "pdem/fragments", "PDEM fragments: bodies over intact bonds, their masses, eroded mass", nullptr,
-     create_compute_fragments},
+     create<PDEM::ComputeFragments>},
 };
 
 }    // namespace

@@ -42,6 +42,12 @@ class LammpsSession {
     MPI_Comm_rank(MPI_COMM_WORLD, &r);
     return r;
   }
+  static int world_size()
+  {
+    int np = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &np);
+    return np;
+  }
   int nprocs() const { return np; }
   void *handle() const { return lmp; }
 

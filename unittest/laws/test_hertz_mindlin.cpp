@@ -20,7 +20,7 @@ namespace {
 
 constexpr double PI = 3.14159265358979323846;
 
-// Steel (physics.md §5.1): E = 206 GPa, nu = 0.28, rho = 7833 kg/m³.
+// Steel (Walayat et al. 2023, section 4.1): E = 206 GPa, nu = 0.28, rho = 7833 kg/m³.
 constexpr double E_STEEL = 206e9, NU_STEEL = 0.28, RHO_STEEL = 7833.0;
 
 double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * PI * r * r * r; }
@@ -113,7 +113,7 @@ TEST(HertzMindlinEffective, HandComputedValues)
   // Hand computation (tolerance 1e-14 relative: a few roundings of O(1) operations).
   // Steel–steel: 1/E* = 2 (1 − 0.28²)/206e9 = 2·0.9216/206e9  =>  E* = 206e9/1.8432
   EXPECT_NEAR(effective_modulus(E_STEEL, NU_STEEL, E_STEEL, NU_STEEL) / (206e9 / 1.8432), 1.0, 1e-14);
-  // Al2O3 / glass of physics.md §5.2: 1/E* = (1−0.23²)/380e9 + (1−0.25²)/70e9
+  // Al2O3 / glass of Walayat et al. 2023, section 4.2: 1/E* = (1−0.23²)/380e9 + (1−0.25²)/70e9
   //   = 0.9471/380e9 + 0.9375/70e9 = 2.49236842e-12 + 1.33928571e-11 = 1.58852256e-11
   EXPECT_NEAR(effective_modulus(380e9, 0.23, 70e9, 0.25), 1.0 / 1.5885225563909775e-11, 1e3);
   // G = E/(2(1+nu)): 206e9 / 2.56 = 80.46875e9
@@ -173,9 +173,37 @@ TEST(HertzNormal, ForceAndStiffnessFormula)
   EXPECT_LT((hertz_normal<true, true>(p, D, 100.0).F), 0.0);
 }
 
+// The stored energies are the work of their forces: int_0^D F_el dD' (trapezoid on 20000 cells,
+// error ~1e-9 relative) for the normal spring, and for the tangential one the work of
+// F_t = K_t D_t along a straight path at fixed overlap, 1/2 K_t |D_t|^2 by the same quadrature.
+// The stiffness is the slope of F_el (central difference, error ~(h/D)^2 = 1e-8).
+TEST(HertzNormal, EnergiesAreTheWorkOfTheForcesAndTheStiffnessTheirSlope)
+{
+  const ContactPair p(1.1e11, 2.3e10, 5e-3, 0.02, 0.3, 0.2, 0.5);
+  const double D = 3.7e-6;
+  const int n = 20000;
+  double work = 0.0;
+  for (int k = 0; k < n; k++) {
+    const double a = D * k / n, b = D * (k + 1) / n;
+    work += 0.5 * (hertz_normal<false>(p, a, 0.0).F_el + hertz_normal<false>(p, b, 0.0).F_el) * (b - a);
+  }
+  EXPECT_NEAR(hertz_elastic_energy(p, D) / work, 1.0, 1e-8);
+  const double h = 1e-4 * D;
+  const double slope = (hertz_normal<false>(p, D + h, 0.0).F_el - hertz_normal<false>(p, D - h, 0.0).F_el) / (2 * h);
+  EXPECT_NEAR(hertz_normal_stiffness(p, D) / slope, 1.0, 1e-7);
+  const double D_t[3] = {1e-7, -2e-7, 0.5e-7};
+  const double K_t = 8.0 * 2.3e10 * std::sqrt(5e-3 * D);    // Mindlin: 8 G* sqrt(R* D)
+  double spring_work = 0.0;
+  for (int k = 0; k < n; k++) {
+    const double t = (k + 0.5) / n;    // midpoint: exact for the linear force
+    for (int c = 0; c < 3; c++) spring_work += K_t * t * D_t[c] * D_t[c] / n;
+  }
+  EXPECT_NEAR(mindlin_spring_energy(p, D, D_t) / spring_work, 1.0, 1e-12);
+}
+
 TEST(HertzNormal, ElasticImpactMatchesHertzTheory)
 {
-  // Equal steel spheres R = 0.01 m at 1 m/s (physics.md §3), plus an unequal pair (steel R = 1 cm
+  // Equal steel spheres R = 0.01 m at 1 m/s (doc/theory.md 3.12), plus an unequal pair (steel R = 1 cm
   // onto Al2O3-like R = 5 mm) so that R*, m*, E* are not all "half of one sphere".
   struct Case {
     SphereProps i, j;
@@ -209,7 +237,7 @@ TEST(HertzNormal, ElasticImpactMatchesHertzTheory)
     // 1e-5 gives a factor of 4 of headroom.
     EXPECT_LT(r.max_energy_err, 1e-5);
     EXPECT_LT(rel_err(r.v_rel_out, c.v), 1e-5);
-    // t_c in the other closed form (physics.md §3): 2.868 (m*²/(R* E*² v))^{1/5}; 2.868 is given
+    // t_c in the other closed form (doc/theory.md 3.12): 2.868 (m*²/(R* E*² v))^{1/5}; 2.868 is given
     // to 4 digits, so 2e-4 relative.
     EXPECT_LT(rel_err(t_c, 2.868 * std::pow(ms * ms / (Rs * Es * Es * c.v), 0.2)), 2e-4);
     // the header's helpers agree with the independent formulas (2.9433 vs 2.9432752: 1e-5)
@@ -236,8 +264,8 @@ TEST(HertzImpact, MaxOverlapPerSpeedDoesNotUnderflow)
 
 TEST(HertzNormal, RestitutionExactWhenContactEndsAtZeroOverlap)
 {
-  // With AllowTensile the contact ends at D = 0, which is what the formula assumes (physics.md
-  // §3).  1 % (the brief's bound).  Observed: < 5e-4, the O(dt) error of using the half-step
+  // With AllowTensile the contact ends at D = 0, which is what the formula assumes (doc/theory.md
+  // 3.4).  1 % (the brief's bound).  Observed: < 5e-4, the O(dt) error of using the half-step
   // velocity in the dashpot (an independent RK4 integration reproduces e to 1e-8).
   for (double e : {0.3, 0.5, 0.7, 0.9}) {
     for (double v : {1.0, 10.0}) {

@@ -204,8 +204,7 @@ TEST(ComputeFields, BondForceStressMatchesItsDefinitionAndThePDPrediction)
 // (bond sums in another order: 1e-12 of E eps).
 TEST(ComputeFields, OneAndTwoRanksAgree)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_compute_fields_np2)";
   PDEM::test::compare_one_and_all_ranks(
       [](LammpsSession &lmp, const std::string &preamble) {

@@ -337,8 +337,7 @@ void expect_same(const Counted &serial, const Counted &parallel, const std::stri
 // 1 rank against 2 ranks (split along x, newton on and off): the same bodies, point by point.
 TEST(ComputeFragments, OneAndTwoRanksAgree)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_compute_fragments_np2)";
   PDEM::test::compare_one_and_all_ranks(
       [](LammpsSession &lmp, const std::string &preamble) {
@@ -491,8 +490,7 @@ TEST(ComputeFragments, BadInputGivesClearErrors)
 // refuses to follow bonds through stale ghost lists, and says what to do.
 TEST(ComputeFragments, StaleGhostsBetweenRunsGiveAClearError)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np < 2) GTEST_SKIP() << "ghosts are needed only on several ranks (non-periodic box)";
   LammpsSession lmp;
   // reset_timestep: the values of step 0 (from thermo) are not reused, the compute runs anew.

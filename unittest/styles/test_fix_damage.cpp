@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -229,6 +230,30 @@ TEST(FixDamage, ThresholdKeepsOnlyDamagedPoints)
   EXPECT_GT(damaged, 0);
   EXPECT_EQ(static_cast<int>(damage.size()), damaged);
   for (double d : damage) EXPECT_GT(d, 0.3);
+}
+
+// fix pdem/output is the same writer under the name that says what it does: the same snapshot
+// as pdem/damage in the same run, and its errors name the style the deck used.
+TEST(FixDamage, OutputIsTheSameWriterUnderItsOwnName)
+{
+  const std::string by_damage = scratch_path("by_damage.h5"), by_output = scratch_path("by_output.h5");
+  {
+    LammpsSession lmp;
+    lmp.run(punched_block(fmt::format("fix a all pdem/damage 100 {}\nfix b all pdem/output 100 {}", by_damage,
+                                      by_output)));
+    lmp.run("run 100");
+  }
+  PDEM::test::expect_errors(punched_block(""), {{"fix out all pdem/output 0 x.h5", "fix pdem/output: N (every"}});
+  if (PDEM::test::LammpsSession::world_rank() != 0) return;
+  std::vector<double> damage[2];
+  for (int k = 0; k < 2; k++) {
+    hid_t file = H5Fopen((k == 0 ? by_damage : by_output).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    damage[k] = read_dataset(file, "/step_000000000100/damage");
+    H5Fclose(file);
+  }
+  ASSERT_FALSE(damage[0].empty());
+  EXPECT_EQ(damage[0], damage[1]);
+  EXPECT_GT(*std::max_element(damage[1].begin(), damage[1].end()), 0.0) << "the punch breaks bonds by step 100";
 }
 
 // Global values named by `globals` are written as attributes of every snapshot: an equal-style

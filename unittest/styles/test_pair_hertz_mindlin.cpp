@@ -1,4 +1,4 @@
-// pair_style pdem/hertz/mindlin against Hertz theory (physics.md section 3; Johnson, "Contact
+// pair_style pdem/hertz/mindlin against Hertz theory (doc/theory.md sections 3 and 3.12; Johnson, "Contact
 // Mechanics", 1985, section 11.1), restitution, Coulomb friction and conservation laws.
 #include "lammps_session.h"
 
@@ -19,7 +19,7 @@ using PDEM::test::scratch_path;
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-// Steel (physics.md section 5.1).
+// Steel (Walayat et al. 2023, section 4.1).
 constexpr double E_steel = 206e9, nu_steel = 0.28, rho_steel = 7833.0;
 
 struct Hertz {    // closed-form elastic impact of two spheres
@@ -495,8 +495,7 @@ const std::string all_effects = fmt::format("pair_coeff * * E {} nu {} restituti
 // is far below any physical difference and far above what 3000 steps of round-off can reach.
 TEST(PairHertzMindlin, OneAndTwoRanksAgree)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_hertz_mindlin_np2)";
   PDEM::test::compare_one_and_all_ranks(
       [](LammpsSession &lmp, const std::string &preamble) {

@@ -1,5 +1,5 @@
 // pair_style pdem/pmb against formulas that do not come from the code under test.
-// Reference formulas: shared/docs/physics.md section 1 (Silling 2000, Silling & Askari 2005).
+// Reference formulas: doc/theory.md section 2 (Silling 2000, Silling & Askari 2005).
 #include "lammps_session.h"
 
 #include <gtest/gtest.h>
@@ -27,7 +27,7 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double E = 22.35e9, rho = 2200.0;    // the stock PERI example material (K = 14.9 GPa)
 
-// c = 12 E / (pi delta^4): bond-based PD with nu = 1/4 (physics.md section 1).
+// c = 12 E / (pi delta^4): bond-based PD with nu = 1/4 (doc/theory.md 2.2).
 double micromodulus(double delta) { return 12.0 * E / (pi * std::pow(delta, 4)); }
 
 // A simple cubic block of PD points, nx*ny*nz cells of spacing dx, real masses rho*dx^3.
@@ -174,8 +174,7 @@ TEST(PairPMB, ForcesAreMinusTheEnergyGradient)
 // ~2,200 m/s (every bond broken within 100 steps).
 TEST(PairPMB, MomentumAndEnergyAreConserved)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   for (const std::string precision : {"double", "mixed"})
     for (const bool elastic : {true, false}) {
       SCOPED_TRACE("precision " + precision + (elastic ? ", elastic" : ", every bond breaks"));
@@ -466,8 +465,7 @@ void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::s
 // ~1e-16 of the 4 mm box per step, amplified by the dynamics; 1e-13 m is ~1e-10 of the spacing.
 TEST(PairPMB, OneAndTwoRanksAgree)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_pmb_np2)";
   PDEM::test::compare_one_and_all_ranks(
       [](LammpsSession &lmp, const std::string &preamble) {
@@ -673,8 +671,7 @@ TEST(PairPMB, MixedPrecisionBreaksOnlyRowBondsWhenSomeBondsStayInTheList)
   double pe_mixed = 0.0, pe_double = 0.0, rows_mixed = 0.0, rows_double = 0.0;
   const Snapshot mixed = nudged("mixed", pe_mixed, rows_mixed);
   const Snapshot dbl = nudged("double", pe_double, rows_double);
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   // Measured: 51,896 on 1 rank (73,703 without the moved plane), 20,248 on 2.
   EXPECT_GT(rows_mixed, np == 1 ? 45000.0 : 15000.0) << "bonds in single-precision rows";
   expect_mixed_follows_double(mixed, dbl, pe_mixed, pe_double, "a plane moved off x0");
@@ -706,8 +703,7 @@ TEST(PairPMB, MixedPrecisionFollowsPointsThroughAPeriodicBoundary)
   double rows_mixed = 0.0, rows_double = 0.0;
   const Snapshot mixed = sliding("mixed", rows_mixed);
   const Snapshot dbl = sliding("double", rows_double);
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np == 1) EXPECT_GT(rows_mixed, 40000.0) << "bonds in single-precision rows after the wraps";
   double worst = 0.0;
   for (size_t k = 0; k < mixed.x.size(); k++) worst = std::max(worst, std::fabs(mixed.x[k] - dbl.x[k]));
@@ -950,6 +946,25 @@ TEST(PairPMB, BadInputGivesClearErrors)
   }
 }
 
+// The bonded model other styles find (pd/bonded_model.h) is the pair style that exists: after
+// pdem/pmb is replaced by another pair style, a compute that needs a bonded style says so instead
+// of reaching the deleted one; defined again, pdem/pmb is found again.
+TEST(PairPMB, BondedModelLeavesWithItsPairStyle)
+{
+  const double dx = 0.001;
+  const std::string scene = block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx),
+                                  fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho));
+  LammpsSession lmp;
+  lmp.run(scene + "run 0\npair_style zero 0.001\npair_coeff * *");
+  const std::string err = lmp.error_of("compute f all pdem/fragments\nthermo_style custom step c_f[1]\nrun 0");
+  EXPECT_NE(err.find("needs pair style pdem/pmb or another bonded PD style"), std::string::npos) << err;
+  LammpsSession again;
+  again.run(scene + "run 0\npair_style zero 0.001\npair_coeff * *\n" +
+            fmt::format("pair_style pdem/pmb {}\npair_coeff 1 1 E {} rho {} s0 0.5\n", 3.0001 * dx, E, rho) +
+            "compute f all pdem/fragments\nthermo_style custom step c_f[1]\nrun 0");
+  EXPECT_EQ(again.global_compute("f", 0), 1.0) << "one intact body";
+}
+
 // A restart file whose pdem/pmb record has another layout version (as one written by another
 // plugin version) stops read_restart with an error naming the layouts, instead of reading its
 // coefficients shifted. The tag: "PD", style 1, version 1 (src/common/global_restart.h).
@@ -1173,8 +1188,7 @@ TEST(PairPMB, RenumberedAtomsAreRefused)
 // be mistaken for a deleted point): one corner point is moved across the bar, out of reach.
 TEST(PairPMB, PartnerBeyondTheGhostCutoffIsAnError)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_pmb_np2)";
   const double dx = 0.001;
   LammpsSession lmp;
@@ -1184,6 +1198,40 @@ TEST(PairPMB, PartnerBeyondTheGhostCutoffIsAnError)
   const std::string err = lmp.error_of("group one id 1\ndisplace_atoms one move 0.015 0 0 units box\nrun 0");
   EXPECT_NE(err.find("is an intact bond partner of a point on another rank but not within its ghost cutoff"),
             std::string::npos) << err;
+}
+
+// A fixed step above the Silling-Askari limit (about 1.4e-7 s for this material at dx = 0.5 mm,
+// doc/pair_pdem_pmb.md) is warned about once at the run's set-up, naming both steps; a step below
+// it, or fix pdem/adapt (which keeps the step below it), gives no warning.
+TEST(PairPMB, FixedStepAboveTheStabilityLimitIsWarned)
+{
+  const double dx = 0.0005;
+  struct Case {
+    const char *setting;
+    bool warned;
+  };
+  for (const Case &c : {Case{"timestep 4e-7", true}, Case{"timestep 5e-8", false},
+                        Case{"timestep 4e-7\nfix dt all pdem/adapt 1 pd 0.8", false}}) {
+    const std::string log = scratch_path("unstable.log");
+    {
+      LammpsSession lmp;
+      lmp.run("log " + log + "\n" +
+              block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx),
+                    fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
+              "fix nve all nve\n" + c.setting + "\nrun 0\nrun 0\nlog none");
+    }
+    if (LammpsSession::world_rank() != 0) continue;
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto count = [&](const std::string &what) {
+      size_t n = 0;
+      for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) n++;
+      return n;
+    };
+    SCOPED_TRACE(c.setting);
+    EXPECT_EQ(count("timestep 4e-07 is above the PD stability limit"), c.warned ? 1u : 0u) << "once, then not again";
+    EXPECT_EQ(count("is above the PD stability limit"), c.warned ? 1u : 0u) << text;
+  }
 }
 
 // A horizon below the lattice spacing builds no bond: the body would fly apart as a gas. The run

@@ -1,7 +1,12 @@
 // The plugin as LAMMPS sees it: registration, refusal of a foreign LAMMPS version, unloading.
 #include "lammps_session.h"
 
+#include "library.h"
+
 #include <gtest/gtest.h>
+
+#include <utility>
+#include <vector>
 
 using PDEM::test::LammpsSession;
 
@@ -27,12 +32,22 @@ timestep 1e-8
 
 }    // namespace
 
+// Every style doc/index.md lists is known to LAMMPS once the plugin is loaded (the session loads
+// it), and one that does not exist is not; the small PD scene then runs with two of them.
 TEST(Plugin, RegistersEveryStyle)
 {
   LammpsSession lmp;
+  const std::vector<std::pair<const char *, const char *>> styles = {
+      {"pair", "pdem/pmb"},          {"pair", "pdem/hertz/mindlin"}, {"fix", "pdem/adapt"},
+      {"fix", "pdem/output"},        {"fix", "pdem/damage"},         {"fix", "pdem/guard"},
+      {"fix", "PDEM/BONDS"},         {"fix", "PDEM/CONTACTS"},       {"compute", "pdem/damage/atom"},
+      {"compute", "pdem/fields/atom"}, {"compute", "pdem/fragments"}};
+  for (const auto &[category, name] : styles)
+    EXPECT_EQ(lammps_has_style(lmp.handle(), category, name), 1) << category << " " << name;
+  EXPECT_EQ(lammps_has_style(lmp.handle(), "pair", "pdem/none"), 0) << "the check can fail";
   lmp.run(small_pd_scene);
   lmp.run("run 0");
-  EXPECT_GT(lmp.thermo("atoms"), 0);
+  EXPECT_EQ(lmp.thermo("atoms"), 125.0);    // 5 x 5 x 5 lattice sites of the block, both faces included
 }
 
 TEST(Plugin, UnloadingThePairStyleLeavesLammpsUsable)

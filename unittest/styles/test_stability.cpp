@@ -33,8 +33,7 @@ TEST(Stability, GuardStopsOnANonFiniteForceNamingAtomAndStep)
 {
   // The guard's error comes from the rank that owns the atom (error->one), which aborts an MPI job
   // by design: check the message in a serial run.
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np > 1) GTEST_SKIP() << "error->one aborts a multi-rank job; checked in the serial run";
   LammpsSession lmp;
   lmp.run(two_spheres(1.0, 1e-7) + "fix g all pdem/guard 1\nrun 5");
@@ -60,8 +59,7 @@ TEST(Stability, GuardRejectsBadArguments)
 TEST(Stability, ExtremeOverlapIsReportedNamingThePair)
 {
   // The warning comes from the rank that evaluates the pair, and only rank 0 writes the log file.
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np > 1) GTEST_SKIP() << "warnings of other ranks do not reach the log; checked in the serial run";
   const std::string log = scratch_path("overlap.log");
   LammpsSession lmp;
@@ -72,6 +70,8 @@ TEST(Stability, ExtremeOverlapIsReportedNamingThePair)
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("pair pdem/hertz/mindlin: step"), std::string::npos) << text;
   EXPECT_NE(text.find("atoms 1 and 2 overlap by"), std::string::npos) << text;
+  // No fix pdem/adapt here: the fixed step is the cause the warning names.
+  EXPECT_NE(text.find("the time step is too large for this contact"), std::string::npos) << text;
   size_t count = 0;
   for (size_t at = text.find("overlap by"); at != std::string::npos; at = text.find("overlap by", at + 1)) count++;
   EXPECT_EQ(count, 1u) << "once per run (per rank), then suppressed";
@@ -154,10 +154,17 @@ double momentum_error(LammpsSession &lmp, double p0[3])
   return worst / scale;
 }
 
+// What a hard case did: the smallest step fix pdem/adapt took (sampled every 100 steps), the largest
+// damage at the end.
+struct Outcome {
+  double smallest_dt = HUGE_VAL, max_damage = 0.0;
+};
+
 // Runs `deck` for `run_time` (s) and checks the stability promises; `check` may look at the end state.
-void expect_bounded(const std::string &deck, double run_time, const char *what,
-                    const std::function<void(LammpsSession &)> &check = {})
+Outcome expect_bounded(const std::string &deck, double run_time, const char *what,
+                       const std::function<void(LammpsSession &)> &check = {})
 {
+  Outcome outcome;
   LammpsSession lmp;
   lmp.run(deck + "\nrun 0");
   const Energies e0 = energies(lmp);
@@ -170,10 +177,12 @@ void expect_bounded(const std::string &deck, double run_time, const char *what,
   }
   double t = 0.0, worst_energy = 0.0;
   while (t < run_time && !::testing::Test::HasFailure()) {
-    lmp.run("run 200 pre no post no");
+    lmp.run("run 100 pre no post no");
     t = lmp.thermo("time");
     worst_energy = std::max(worst_energy, energies(lmp).total / e0.total);
+    outcome.smallest_dt = std::min(outcome.smallest_dt, lmp.thermo("dt"));
   }
+  outcome.max_damage = lmp.global_compute("maxdmg");
   // No NaN (the guard would have stopped the run), no atom lost, energy never above the input
   // (bond breaking and damping only remove energy) beyond Verlet's error at 30 steps per contact
   // (~(pi/30)^2/8 ~ 1.4e-3), momentum conserved (a free body, no walls) to round-off.
@@ -184,15 +193,21 @@ void expect_bounded(const std::string &deck, double run_time, const char *what,
     std::printf("%s: t = %.3g s, max energy / input %.6f, max damage %.3f, dt now %.3g s\n", what, t, worst_energy,
                 lmp.global_compute("maxdmg"), lmp.thermo("dt"));
   if (check) check(lmp);
+  return outcome;
 }
 
 }    // namespace
 
 // 310 m/s (the paper's fastest) steel sphere into the brittle block: damage, fragments, contact of
-// fragments, the adaptive step going down to resolve it.
+// fragments, the adaptive step going down to resolve it. Checked that it did: points fully
+// damaged, and a step below half the deck's 1e-7 s (the PD limit at dx = 1 mm is about 2.8e-7 s,
+// so the deck's step holds until the contact; a PD point's contact with the sphere at 310 m/s
+// lasts about 1.7 us, 30 steps per half period need about 3e-8 s).
 TEST(Stability, HighSpeedImpactStaysBounded)
 {
-  expect_bounded(hard_impact(0.002, "E 205e9 nu 0.3", "0 0 -310", ""), 1.5e-5, "310 m/s impact");
+  const Outcome o = expect_bounded(hard_impact(0.002, "E 205e9 nu 0.3", "0 0 -310", ""), 1.5e-5, "310 m/s impact");
+  EXPECT_GT(o.max_damage, 0.99) << "the impact breaks every bond of some point";
+  EXPECT_LT(o.smallest_dt, 0.5e-7) << "the adaptive step went down for the contact";
 }
 
 // Grazing impact, 85 degrees from the normal, with friction: sliding and sticking along the face.
@@ -201,15 +216,26 @@ TEST(Stability, GrazingImpactWithFrictionStaysBounded)
   const double v = 50.0, angle = 85.0 * 3.14159265358979 / 180.0;
   expect_bounded(hard_impact(0.002, "E 205e9 nu 0.3",
                              fmt::format("{} 0 {}", v * std::sin(angle), -v * std::cos(angle)), ""),
-                 3e-5, "grazing 85 deg impact");
+                 3e-5, "grazing 85 deg impact", [&](LammpsSession &lmp) {
+                   // Friction acted: the sphere spins about y (it rolls along +x on the top face,
+                   // omega_y > 0) and lost speed along the face.
+                   const auto w = lmp.gather("omega", 3), u = lmp.gather("v", 3);
+                   const size_t ball = w.size() / 3 - 1;
+                   EXPECT_GT(w[3 * ball + 1], 1.0) << "the sphere spins (rad/s)";
+                   EXPECT_LT(u[3 * ball], v * std::sin(angle)) << "it slowed along the face";
+                 });
 }
 
 // A very stiff sphere (aluminium oxide, 380 GPa) on the soft target, and a very soft sphere (1 GPa)
 // on it: the adaptive step follows the stiffest contact either way.
 TEST(Stability, StiffAndSoftContactsStayBounded)
 {
-  expect_bounded(hard_impact(0.002, "E 380e9 nu 0.23", "0 0 -100", ""), 1e-5, "380 GPa sphere");
-  expect_bounded(hard_impact(0.002, "E 1e9 nu 0.3", "0 0 -100", ""), 2e-5, "1 GPa sphere");
+  const Outcome stiff = expect_bounded(hard_impact(0.002, "E 380e9 nu 0.23", "0 0 -100", ""), 1e-5, "380 GPa sphere");
+  const Outcome soft = expect_bounded(hard_impact(0.002, "E 1e9 nu 0.3", "0 0 -100", ""), 2e-5, "1 GPa sphere");
+  // The contact step scales as the contact time, (m*^2 / (R* E*^2 v))^(1/5): E* against the
+  // 22 GPa target is about 22 times larger with the 380 GPa sphere than with the 1 GPa one, which
+  // shortens the contact by 22^(2/5) ~ 3.4; the sampled steps must show it shorter.
+  EXPECT_LT(stiff.smallest_dt, soft.smallest_dt) << "the stiffer contact takes the smaller step";
 }
 
 // A 310 m/s sphere through a thin plate (2 mm: three layers of points). It perforates; fragments
@@ -437,8 +463,7 @@ TEST(Stability, SphereReleasedInExactContact)
 // on what the case is about: the sphere's exit velocity and the summed damage, within 1%.
 TEST(Stability, HardCaseAgreesOnOneAndTwoRanks)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_stability_np2)";
   PDEM::test::compare_one_and_all_ranks(
       [](LammpsSession &lmp, const std::string &preamble) {
@@ -460,8 +485,7 @@ TEST(Stability, HardCaseAgreesOnOneAndTwoRanks)
 // with an error naming the two atoms rather than skip them or divide by zero.
 TEST(Stability, CoincidentPointsAreAClearError)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np > 1) GTEST_SKIP() << "error->one aborts a multi-rank job; checked in the serial run";
   {
     LammpsSession lmp;
@@ -500,8 +524,7 @@ run 1
 // steps; 1e-13 m is 1e-10 of the spacing, and the sphere's velocity to 1e-11 of its 5 m/s.
 TEST(Stability, ImpactAgreesOnOneAndManyRanksUntilTheFirstBondBreaks)
 {
-  int np = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &np);
+  const int np = LammpsSession::world_size();
   if (np < 2) GTEST_SKIP() << "runs under mpirun -np 2, 4 and 8 (ctest test_stability_np2/np4/np8)";
   struct Result {
     std::vector<double> x;    // every PD point, sorted by its initial position

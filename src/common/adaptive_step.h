@@ -1,0 +1,24 @@
+// Whether fix pdem/adapt limits the time step by one of its criteria ("pd" or "contact"), asked
+// through Fix::extract so that the pair styles need not know the fix's class. The pair styles warn
+// about a step too large for their bonds or contacts only when no fix limits it.
+#ifndef PDEM_COMMON_ADAPTIVE_STEP_H
+#define PDEM_COMMON_ADAPTIVE_STEP_H
+
+#include "fix.h"
+#include "modify.h"
+
+namespace PDEM {
+
+inline bool adaptive_step_limits(LAMMPS_NS::Modify *modify, const char *criterion)
+{
+  for (LAMMPS_NS::Fix *fix : modify->get_fix_by_style("^pdem/adapt$")) {
+    int dim = 0;
+    const auto *value = static_cast<const double *>(fix->extract(criterion, dim));
+    if (value && *value > 0.0) return true;
+  }
+  return false;
+}
+
+}    // namespace PDEM
+
+#endif
