@@ -104,6 +104,9 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   // per-atom tallies, plasticity and computes use it, and a bond that breaks in either place
   // breaks in both.
   bool lattice_rows = true;       // pair_style keyword
+  // The row loop evaluates elastic-brittle bonds (with or without alpha) only: a law that is not
+  // says so here, and its bonds stay in the list.
+  bool rows_allowed() const { return lattice_rows && !any_plastic; }
   bool mixed_precision = false;   // pair_style keyword precision: rows in single precision (pmb_rows.h)
   bool rows_active = false;
   RowBonds row_bonds;

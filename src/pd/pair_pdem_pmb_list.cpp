@@ -67,7 +67,7 @@ void PairPMB::compile_bond_list()
   // compile takes them as slots that stay empty, so that damage does not cut the lattice rows
   // into pieces too short to keep (the bonds left intact around them would fall to the list).
   std::vector<std::pair<int, ListedBond>> broken_local;
-  const bool rows_wanted = lattice_rows && !any_plastic;
+  const bool rows_wanted = rows_allowed();
   for (int i = 0; i < nlocal; i++) {
     first_bond[i] = static_cast<int>(bond_list.size());
     const int n = bonds->npartner[i];

@@ -41,7 +41,7 @@ void PairPMB::compile_rows(const std::vector<std::pair<int, ListedBond>> &broken
     row_anchor.clear();
   };
   no_rows();
-  if (!lattice_rows || any_plastic) return;
+  if (!rows_allowed()) return;
   const tagint *tag = atom->tag;
   const int *type = atom->type;
   row_bonds.any_alpha = any_alpha;

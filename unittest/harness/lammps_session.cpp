@@ -167,6 +167,13 @@ fix nve all nve/sphere
                      -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, pair_lines);
 }
 
+std::string pd_deck_header(const std::string &atom_style, const std::string &neighbor_mode)
+{
+  std::string text = "\nunits si\natom_style " + atom_style + "\natom_modify map array\nboundary s s s\n";
+  if (!neighbor_mode.empty()) text += "comm_modify vel yes\nneighbor 0.0001 " + neighbor_mode + "\n";
+  return text;
+}
+
 std::string scratch_path(const std::string &file)
 {
   const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();

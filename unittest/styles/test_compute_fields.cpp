@@ -260,14 +260,7 @@ TEST(ComputeFields, PointWithAllBondsBrokenGivesTheDefinedOutput)
 TEST(ComputeFields, ContactForcesOnThePlateBalanceTheSphere)
 {
   LammpsSession lmp;
-  lmp.run(R"(
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-neighbor 0.0001 multi
-lattice sc 0.001
+  lmp.run(PDEM::test::pd_deck_header("hybrid sphere peri", "multi") + R"(lattice sc 0.001
 region box block -1 11 -1 11 -1 12
 region plate block 0 10 0 10 0 2
 create_box 2 box

@@ -358,14 +358,7 @@ namespace {
 // it erodes over 1000 steps: material leaves the main body as loose points and fragments.
 std::string impact(const std::string &extra)
 {
-  return fmt::format(R"(
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-neighbor 0.0001 multi
-lattice sc {0}
+  return PDEM::test::pd_deck_header("hybrid sphere peri", "multi") + fmt::format(R"(lattice sc {0}
 region box block -1 11 -1 11 -1 20
 region target block -0.5 9.5 -0.5 9.5 -0.5 4.5
 create_box 2 box

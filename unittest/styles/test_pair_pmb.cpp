@@ -56,12 +56,7 @@ std::string points_on_x(const std::vector<double> &xs, double V, double delta, c
 {
   std::string atoms;
   for (double x : xs) atoms += fmt::format("create_atoms 1 single {} 0 0 units box\n", x);
-  return fmt::format(R"(
-units si
-atom_style peri
-atom_modify map array
-boundary s s s
-region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+  return PDEM::test::pd_deck_header() + fmt::format(R"(region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
 create_box 1 box
 {0}set group all volume {1}
 set group all mass {2}

@@ -89,14 +89,7 @@ std::string hard_impact(double R, const std::string &sphere, const std::string &
   // it the sphere-target pair names both materials itself (a steel sphere).
   const std::string pd_pd = pd_contact ? "pair_coeff 1 1 pdem/hertz/mindlin E 22.35e9 nu 0.25 friction 0.3" : "";
   const std::string sphere_target = pd_contact ? "" : "E 22.35e9 205e9 nu 0.25 0.3";
-  return fmt::format(R"({5}
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-neighbor 0.0001 multi
-lattice sc 0.001
+  return preamble + PDEM::test::pd_deck_header("hybrid sphere peri", "multi") + fmt::format(R"(lattice sc 0.001
 region box block -1 17 -1 17 -1 30
 region target block 0 16 0 16 0 {6}
 create_box 2 box
@@ -356,14 +349,7 @@ run 0
 TEST(Stability, LongRunDoesNotDriftInEnergy)
 {
   LammpsSession lmp;
-  lmp.run(R"(
-units si
-atom_style hybrid sphere peri
-atom_modify map array
-boundary s s s
-comm_modify vel yes
-neighbor 0.0001 bin
-lattice sc 0.001
+  lmp.run(PDEM::test::pd_deck_header("hybrid sphere peri", "bin") + R"(lattice sc 0.001
 region box block -1 7 -1 7 -1 20
 region target block 0 6 0 6 0 4
 create_box 2 box
@@ -496,12 +482,7 @@ TEST(Stability, CoincidentPointsAreAClearError)
   }
   {
     LammpsSession lmp;
-    const std::string err = lmp.error_of(R"(
-units si
-atom_style peri
-atom_modify map array
-boundary s s s
-region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+    const std::string err = lmp.error_of(PDEM::test::pd_deck_header() + R"(region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
 create_box 1 box
 create_atoms 1 single 0.001 0 0 units box
 create_atoms 1 single 0.001 0 0 units box
