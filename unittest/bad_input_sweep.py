@@ -54,6 +54,9 @@ CASES = [
     # numbers too large for a double or an int once crashed the run (an uncaught std::out_of_range)
     ("pmb: horizon overflows", PD + "pair_style pdem/pmb 1e400\n", "must be a positive length, got '1e400'"),
     ("pmb: unknown keyword", PD + "pair_style pdem/pmb 0.003 fast yes\n", "unknown keyword 'fast'"),
+    # a horizon far beyond the body: ghosts without end (a hang on 2 ranks)
+    ("pmb: horizon larger than the box", PD + "pair_style pdem/pmb 1e30\npair_coeff * * E 22.35e9 rho 2200 s0 5e-4\n"
+     "run 0\n", "more than 100 times the box"),
     ("pmb: missing E", GOOD + "pair_coeff 1 1 rho 2200 s0 5e-4\n", "needs E, rho and one of s0 or G0"),
     ("pmb: zero E", GOOD + "pair_coeff 1 1 E 0 rho 2200 s0 5e-4\n", "keyword E expects a positive number"),
     ("pmb: negative rho", GOOD + "pair_coeff 1 1 E 1e9 rho -1 s0 5e-4\n", "keyword rho expects a positive number"),

@@ -330,9 +330,22 @@ void PairPMB::init_style()
   };
 
   // Ghosts must reach every partner of a local point until the next reneighbouring: the longest
-  // intact bond plus the skin (each of two atoms may move skin/2 before a rebuild is forced).
+  // intact bond plus the skin (each of two atoms may move skin/2 before a rebuild is forced). The
+  // longest intact bond is followed to a stretch of at most reach_stretch_limit: an "unbreakable"
+  // s0 (1e10) would ask for ghosts from the whole universe, and a bond stretched to twice its
+  // length has long left the elastic solid; one that grows beyond the ghosts stops the run with
+  // an error naming it (resolve_missing_partners()).
+  constexpr double reach_stretch_limit = 1.0;
   const double family_reach = horizon + (partial_volume ? 0.5 * lattice_spacing_max() : 0.0);
-  const double ghost_cut = family_reach * (1.0 + max_crit_stretch) + neighbor->skin;
+  const double ghost_cut = family_reach * (1.0 + std::min(max_crit_stretch, reach_stretch_limit)) + neighbor->skin;
+  const double box = std::max({domain->xprd, domain->yprd, domain->zprd});
+  // A few points closer than the horizon (the tests' bonds) are fine; a cutoff of a hundred boxes
+  // is a horizon given in the wrong units, and LAMMPS's ghost exchange over it would not end.
+  if (!(ghost_cut <= 100.0 * box))
+    error->all(FLERR, "Pair pdem/pmb: the horizon {} gives a ghost cutoff of {:.6g}, more than 100 times the box "
+                      "({:.6g}): the ghost exchange would not end; the horizon is a few lattice spacings (e.g. "
+                      "3 dx)",
+               horizon, ghost_cut, box);
   if (comm->cutghostuser < ghost_cut) {
     comm->cutghostuser = ghost_cut;
     if (comm->me == 0)

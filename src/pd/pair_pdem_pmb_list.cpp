@@ -226,7 +226,8 @@ void PairPMB::resolve_missing_partners()
   MPI_Allreduce(&here, &exists, 1, MPI_LMP_TAGINT, MPI_MAX, world);
   if (exists > 0)
     error->all(FLERR, "Pair pdem/pmb: atom {} is an intact bond partner of a point on another rank but not "
-                      "within its ghost cutoff {}; an intact bond has grown beyond it",
+                      "within its ghost cutoff {}; an intact bond has grown beyond it (bonds are followed to a stretch of "
+                      "1 however large s0 is: the body is flying apart)",
                exists, comm->cutghostuser);
 
   // The partner's volume and spacing went with it: take the point's own (exact on one lattice).

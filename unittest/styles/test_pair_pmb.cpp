@@ -1229,6 +1229,31 @@ TEST(PairPMB, FixedStepAboveTheStabilityLimitIsWarned)
   }
 }
 
+// An "unbreakable" critical stretch (s0 1e10) once set the ghost cutoff to horizon x 1e10 and hung
+// a 2-rank run. Intact bonds are followed to a stretch of 1: the cutoff is 2 x horizon + skin
+// (partial_volume no; LAMMPS's default skin in SI units, 0.001 m), and the run goes on, on any
+// number of ranks. A horizon far larger than the box (10 m for a 4 mm block) is an error naming both.
+TEST(PairPMB, UnbreakableBondsKeepABoundedGhostCutoff)
+{
+  const double dx = 0.001, delta = 3.0001 * dx;
+  const std::string log = scratch_path("ghosts.log");
+  {
+    LammpsSession lmp;
+    lmp.run("log " + log + "\n" +
+            block(dx, 4, 4, 4, fmt::format("pdem/pmb {} partial_volume no", delta),
+                  fmt::format("pair_coeff 1 1 E {} rho {} s0 1e10", E, rho)) +
+            "velocity all create 1.0 4928459 dist gaussian\nfix nve all nve\ntimestep 1e-8\nrun 20\nlog none");
+    EXPECT_EQ(lmp.thermo("step"), 20.0);
+  }
+  const std::string err = LammpsSession().error_of(
+      block(dx, 4, 4, 4, "pdem/pmb 10", fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) + "run 0");
+  EXPECT_NE(err.find("more than 100 times the box"), std::string::npos) << err;
+  if (LammpsSession::world_rank() != 0) return;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(fmt::format("ghost cutoff set to {:.6g}", 2.0 * delta + 0.001)), std::string::npos) << text;
+}
+
 // A horizon below the lattice spacing builds no bond: the body would fly apart as a gas. The run
 // goes on (isolated PD points can be meant) with a warning that counts them and names the horizon
 // and the spacing; a body with bonds everywhere gives no such warning.
