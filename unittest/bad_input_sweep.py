@@ -54,6 +54,10 @@ CASES = [
     # numbers too large for a double or an int once crashed the run (an uncaught std::out_of_range)
     ("pmb: horizon overflows", PD + "pair_style pdem/pmb 1e400\n", "must be a positive length, got '1e400'"),
     ("pmb: unknown keyword", PD + "pair_style pdem/pmb 0.003 fast yes\n", "unknown keyword 'fast'"),
+    # a wildcard that makes a DEM sphere a PD point ended in "Too many neighbor bins"
+    ("pmb: pair_coeff * * over a sphere type", PD + "create_atoms 2 single 2.5 2.5 2.5\nset type 2 diameter 0.002\n"
+     "set type 2 density 7800\npair_style pdem/pmb 0.0030001\npair_coeff * * E 22.35e9 rho 2200 s0 5e-4\nrun 0\n",
+     "of type 2 has mass"),
     # a horizon far beyond the body: ghosts without end (a hang on 2 ranks)
     ("pmb: horizon larger than the box", PD + "pair_style pdem/pmb 1e30\npair_coeff * * E 22.35e9 rho 2200 s0 5e-4\n"
      "run 0\n", "more than 100 times the box"),

@@ -336,6 +336,10 @@ void PairPMB::init_style()
   // length has long left the elastic solid; one that grows beyond the ghosts stops the run with
   // an error naming it (resolve_missing_partners()).
   constexpr double reach_stretch_limit = 1.0;
+  // The reach takes the largest PD spacing V^(1/3): a DEM sphere given PD coefficients by a
+  // wildcard (pair_coeff * *) would bring its own volume in and stretch the ghosts over the box;
+  // its mass against rho V names the atom first.
+  check_masses();
   const double family_reach = horizon + (partial_volume ? 0.5 * lattice_spacing_max() : 0.0);
   const double ghost_cut = family_reach * (1.0 + std::min(max_crit_stretch, reach_stretch_limit)) + neighbor->skin;
   const double box = std::max({domain->xprd, domain->yprd, domain->zprd});
