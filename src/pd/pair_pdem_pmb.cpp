@@ -360,11 +360,10 @@ void PairPMB::init_style()
 
 void PairPMB::setup()
 {
-  check_masses();
+  // (masses were checked in init_style(), which every run calls just before)
   if (!bonds->built) build_families();
   families_built = true;
   list_stale = true;
-  nbroken = 0;
 }
 
 void PairPMB::check_masses()

@@ -46,11 +46,6 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   double horizon_length() const override { return horizon; }
   bool is_pd_type(int type) const override { return setflag && setflag[type][type]; }
 
-  // Bonds broken on this rank since the run began (each counted once, by its owner).
-  LAMMPS_NS::bigint bonds_broken() const { return nbroken; }
-  // Bonds this rank evaluates per step (a bond between two local points counts once).
-  LAMMPS_NS::bigint bonds_evaluated() const { return static_cast<LAMMPS_NS::bigint>(bond_list.size()); }
-
  private:
   // One intact bond as the force loop sees it; rebuilt when atoms migrate or are sorted.
   struct ListedBond {
@@ -161,7 +156,6 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   std::vector<double> stiffness_sum;    // per local point: sum_j k_ij / xi_ij over intact bonds
   std::vector<int> intact_bonds;        // per local point: its intact listed bonds
   bool families_built = false;    // this pair style has used families (they must not vanish)
-  LAMMPS_NS::bigint nbroken = 0;
   std::vector<double> force_before;    // f of local atoms before this style, for the list's virial
 
   void allocate();

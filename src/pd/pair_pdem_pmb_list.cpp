@@ -261,8 +261,6 @@ void PairPMB::break_bond(int i, ListedBond &bond)
     bonds->broken[j][bond.slot_j] = 1;
     bonds->broken_volume[j] += beta_vv / atom->vfrac[j];
   }
-  // Count each bond once globally: by its local-local listing, or by the lower-ID end.
-  if (bond.slot_j != ghost_slot || atom->tag[i] < atom->tag[j]) nbroken++;
   // Keep stable_time_step()'s bond sums current (when it has them for this list).
   if (cached_generation == list_generation) {
     const double k_over_xi = bond.stiffness_length * bond.inv_ref_length * bond.inv_ref_length;

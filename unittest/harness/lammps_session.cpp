@@ -87,9 +87,7 @@ std::string error_reading_another_layout(const std::string &scene, const std::st
   int rank = 0, found = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0) {
-    std::ifstream in(file, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
+    std::string bytes = read_file(file);
     size_t at = std::string::npos;
     for (size_t p = bytes.find(needle); p != std::string::npos; p = bytes.find(needle, p + 1)) found++, at = p;
     if (found == 1) {
@@ -172,6 +170,12 @@ std::string pd_deck_header(const std::string &atom_style, const std::string &nei
   std::string text = "\nunits si\natom_style " + atom_style + "\natom_modify map array\nboundary s s s\n";
   if (!neighbor_mode.empty()) text += "comm_modify vel yes\nneighbor 0.0001 " + neighbor_mode + "\n";
   return text;
+}
+
+std::string read_file(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 std::string scratch_path(const std::string &file)

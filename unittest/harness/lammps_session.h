@@ -110,6 +110,9 @@ std::string two_sphere_scene(double R, double gap, double v, const std::string &
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);
 
+// The whole content of a file (a LAMMPS log, a restart file), empty if it cannot be read.
+std::string read_file(const std::string &path);
+
 // The opening lines of a PD deck: SI units, `atom_style` with an atom map, shrink-wrapped
 // boundaries; with a neighbor mode ("bin" or "multi", for decks with spheres) also ghost
 // velocities (contact damping needs them) and a neighbor skin of 0.1 mm.

@@ -145,8 +145,7 @@ TEST(FixAdapt, DisplacementLimitClampsAndElapsedTime)
     EXPECT_EQ(lmp.fix_vector("a", 1), 5.0) << "held at dtmin";
     // The warning names the step and the criterion.
     if (LammpsSession::world_rank() == 0) {
-      std::ifstream in(log);
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::string text = PDEM::test::read_file(log);
       EXPECT_NE(text.find("fix pdem/adapt: step 0: time step held at dtmin = 0.001 although the displacement limit"),
                 std::string::npos)
           << text;

@@ -607,8 +607,7 @@ TEST(PairPMB, UnknownRowLoopNameWarns)
   }
   unsetenv("PDEM_ROWS_ISA");
   if (LammpsSession::world_rank() != 0) return;
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = PDEM::test::read_file(log);
   EXPECT_NE(text.find("WARNING: pair_style pdem/pmb: environment variable PDEM_ROWS_ISA=AVX512 is not portable, avx2 "
                       "or avx512; ignored (row loop "),
             std::string::npos)
@@ -745,8 +744,7 @@ TEST(PairPMB, MixedPrecisionFollowsABodyFarFromItsReferencePositions)
     return snap;
   };
   auto warnings = [](const std::string &log) {
-    std::ifstream in(log);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text = PDEM::test::read_file(log);
     size_t count = 0;
     for (size_t at = text.find("precision mixed: step"); at != std::string::npos;
          at = text.find("precision mixed: step", at + 1))
@@ -1216,8 +1214,7 @@ TEST(PairPMB, FixedStepAboveTheStabilityLimitIsWarned)
               "fix nve all nve\n" + c.setting + "\nrun 0\nrun 0\nlog none");
     }
     if (LammpsSession::world_rank() != 0) continue;
-    std::ifstream in(log);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text = PDEM::test::read_file(log);
     const auto count = [&](const std::string &what) {
       size_t n = 0;
       for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) n++;
@@ -1249,8 +1246,7 @@ TEST(PairPMB, UnbreakableBondsKeepABoundedGhostCutoff)
       block(dx, 4, 4, 4, "pdem/pmb 10", fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) + "run 0");
   EXPECT_NE(err.find("more than 100 times the box"), std::string::npos) << err;
   if (LammpsSession::world_rank() != 0) return;
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = PDEM::test::read_file(log);
   EXPECT_NE(text.find(fmt::format("ghost cutoff set to {:.6g}", 2.0 * delta + 0.001)), std::string::npos) << text;
 }
 
@@ -1270,8 +1266,7 @@ TEST(PairPMB, PointsWithoutBondsAreCountedInAWarning)
               "fix nve all nve\ntimestep 1e-9\nrun 0\nlog none");
     }
     if (LammpsSession::world_rank() != 0) continue;
-    std::ifstream in(log);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text = PDEM::test::read_file(log);
     if (delta < dx)
       EXPECT_NE(text.find("WARNING: pair pdem/pmb: 125 of 125 PD points have no bond within the horizon 0.0002 "
                           "(largest spacing V^(1/3) = 0.0005)"),

@@ -66,8 +66,7 @@ TEST(Stability, ExtremeOverlapIsReportedNamingThePair)
   // The spheres then fly out of the box: let LAMMPS drop them rather than stop.
   lmp.run(two_spheres(100.0, 1e-4) + "thermo_modify lost ignore\nlog " + log + "\nrun 3\nlog none");
   if (LammpsSession::world_rank() != 0) return;
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = PDEM::test::read_file(log);
   EXPECT_NE(text.find("pair pdem/hertz/mindlin: step"), std::string::npos) << text;
   EXPECT_NE(text.find("atoms 1 and 2 overlap by"), std::string::npos) << text;
   // No fix pdem/adapt here: the fixed step is the cause the warning names.
