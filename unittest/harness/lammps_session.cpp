@@ -14,8 +14,22 @@
 
 namespace PDEM::test {
 
+namespace {
+// LAMMPS before 22Jul2025 (e.g. the 4Feb2025 Open MPI host) keeps its list of loaded plugins for
+// the whole process: a second instance opened while the first lives ignores `plugin load` and
+// knows none of our styles. So a test holds one session at a time, checked here on every host.
+int live_sessions_with_plugin = 0;
+}  // namespace
+
 LammpsSession::LammpsSession(const std::string &plugin, MPI_Comm comm)
 {
+  if (!plugin.empty()) {
+    if (live_sessions_with_plugin > 0)
+      ADD_FAILURE() << "a second LammpsSession was opened while another lives: older LAMMPS hosts "
+                       "ignore its 'plugin load' (close the first one in a scope before)";
+    ++live_sessions_with_plugin;
+    holds_plugin = true;
+  }
   MPI_Comm_rank(comm, &me);
   MPI_Comm_size(comm, &np);
   const char *verbose = std::getenv("PDEM_TEST_VERBOSE");
@@ -35,6 +49,7 @@ LammpsSession::LammpsSession(const std::string &plugin, MPI_Comm comm)
 LammpsSession::~LammpsSession()
 {
   if (lmp) lammps_close(lmp);
+  if (holds_plugin) --live_sessions_with_plugin;
 }
 
 std::string LammpsSession::last_error()

@@ -54,6 +54,7 @@ class LammpsSession {
  private:
   void *lmp = nullptr;
   int me = 0, np = 1;
+  bool holds_plugin = false;
   std::string last_error();
   std::string execute(const std::string &commands);
 };

@@ -211,17 +211,19 @@ TEST(FixAdapt, UntilEndsTheRunAtTheStepThatReachesTheTime)
 TEST(FixAdapt, ProgressTowardsUntilIsReported)
 {
   const double dt = 1e-7, until = 1e-4;
-  LammpsSession lmp;
-  lmp.run(two_spheres(0.01, 1e-3, 2.0, fmt::format("fix a all pdem/adapt 1 dtmin {0} dtmax {0} until {1}", dt, until)));
-  lmp.run("thermo_style custom step time f_a[4] f_a[5]\nrun 200");
-  EXPECT_NEAR(lmp.fix_vector("a", 3), 200 * dt / until, 1e-12);
-  const double left = lmp.fix_vector("a", 4);
-  EXPECT_GT(left, 0.0);
-  EXPECT_LT(left, 1e6);
-  lmp.run("run 100000");
-  EXPECT_NEAR(lmp.thermo("time"), until, 1.5 * dt) << "the run ends at T";
-  EXPECT_EQ(lmp.fix_vector("a", 3), 1.0);
-  EXPECT_EQ(lmp.fix_vector("a", 4), 0.0);
+  {
+    LammpsSession lmp;
+    lmp.run(two_spheres(0.01, 1e-3, 2.0, fmt::format("fix a all pdem/adapt 1 dtmin {0} dtmax {0} until {1}", dt, until)));
+    lmp.run("thermo_style custom step time f_a[4] f_a[5]\nrun 200");
+    EXPECT_NEAR(lmp.fix_vector("a", 3), 200 * dt / until, 1e-12);
+    const double left = lmp.fix_vector("a", 4);
+    EXPECT_GT(left, 0.0);
+    EXPECT_LT(left, 1e6);
+    lmp.run("run 100000");
+    EXPECT_NEAR(lmp.thermo("time"), until, 1.5 * dt) << "the run ends at T";
+    EXPECT_EQ(lmp.fix_vector("a", 3), 1.0);
+    EXPECT_EQ(lmp.fix_vector("a", 4), 0.0);
+  }
   LammpsSession without;
   without.run(two_spheres(0.01, 1e-3, 2.0, "fix a all pdem/adapt 1\nrun 10"));
   EXPECT_EQ(without.fix_vector("a", 3), 0.0);

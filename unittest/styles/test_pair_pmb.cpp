@@ -947,10 +947,12 @@ TEST(PairPMB, BondedModelLeavesWithItsPairStyle)
   const double dx = 0.001;
   const std::string scene = block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx),
                                   fmt::format("pair_coeff 1 1 E {} rho {} s0 0.5", E, rho));
-  LammpsSession lmp;
-  lmp.run(scene + "run 0\npair_style zero 0.001\npair_coeff * *");
-  const std::string err = lmp.error_of("compute f all pdem/fragments\nthermo_style custom step c_f[1]\nrun 0");
-  EXPECT_NE(err.find("needs pair style pdem/pmb or another bonded PD style"), std::string::npos) << err;
+  {
+    LammpsSession lmp;
+    lmp.run(scene + "run 0\npair_style zero 0.001\npair_coeff * *");
+    const std::string err = lmp.error_of("compute f all pdem/fragments\nthermo_style custom step c_f[1]\nrun 0");
+    EXPECT_NE(err.find("needs pair style pdem/pmb or another bonded PD style"), std::string::npos) << err;
+  }
   LammpsSession again;
   again.run(scene + "run 0\npair_style zero 0.001\npair_coeff * *\n" +
             fmt::format("pair_style pdem/pmb {}\npair_coeff 1 1 E {} rho {} s0 0.5\n", 3.0001 * dx, E, rho) +
