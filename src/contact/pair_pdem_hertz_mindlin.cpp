@@ -210,10 +210,13 @@ void PairHertzMindlin::derive_pair(int i, int j)
   e_star[i][j] = e_star[j][i] = laws::effective_modulus(youngs[i], poisson[i], youngs[j], poisson[j]);
   g_star[i][j] = g_star[j][i] = laws::effective_shear_modulus(gi, poisson[i], gj, poisson[j]);
 
-  // Normal damping ratio of one entry: given directly, or from a restitution coefficient.
+  // Normal damping ratio of one entry: given directly, or from a restitution coefficient (for the
+  // contact as it ends: at D = 0 with the dashpot's pull, or clamped at F = 0 with limit_damping).
   auto own_psi = [&](int a, int b) {
     if (given(damping_in[a][b])) return damping_in[a][b];
-    if (given(restitution_in[a][b])) return laws::damping_ratio_from_restitution(restitution_in[a][b]);
+    if (given(restitution_in[a][b]))
+      return limit_damping ? laws::damping_ratio_from_clamped_restitution(restitution_in[a][b])
+                           : laws::damping_ratio_from_restitution(restitution_in[a][b]);
     return not_given;
   };
   double pn = own_psi(i, j);
@@ -378,7 +381,7 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void PairHe
       if (ROLLING) {
         const double K_n = laws::hertz_normal_stiffness(cp, g.D);
         double M[3];
-        laws::rolling_resistance_epsd(cp, rolling[itype][jtype], K_n, std::fabs(res.F_n), g.n, omega_i, omega_j,
+        laws::rolling_resistance_epsd(cp, rolling[itype][jtype], K_n, res.F_bound, g.n, omega_i, omega_j,
                                       dt, history + roll_offset, M);
         if (takes_torque)
           for (int k = 0; k < 3; k++) torque[i][k] += M[k];

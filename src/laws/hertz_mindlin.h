@@ -105,9 +105,10 @@ inline double effective_mass(double m_i, double m_j) { return harmonic_pair(m_i,
 // (Tsuji et al. 1992 form with the linear-dashpot beta = ln e / sqrt(ln² e + pi²); doc/theory.md 3.4).
 // The resulting restitution is independent of impact speed (the damped Hertz equation has no
 // velocity scale) and equals e when the contact ends at D = 0, i.e. when the normal force may
-// turn tensile at the end of the contact (AllowTensile = true below).  With the default clamp
-// F >= 0 the particles separate earlier and the effective restitution is HIGHER than e (see the
-// unit test: about 0.397 for e = 0.3, 0.550 for 0.5, 0.718 for 0.7, 0.902 for 0.9).
+// turn tensile at the end of the contact (AllowTensile = true below).  With the clamp F >= 0 the
+// particles separate earlier and this psi gives a HIGHER restitution than e (see the unit test:
+// about 0.397 for e = 0.3, 0.550 for 0.5, 0.718 for 0.7, 0.902 for 0.9); a clamped contact takes
+// its psi from damping_ratio_from_clamped_restitution below.
 // e is meant in (0, 1]; e = 1 gives 0, e <= 0 gives the e -> 0 limit 2 sqrt(5/6).
 inline double damping_ratio_from_restitution(double e)
 {
@@ -116,6 +117,52 @@ inline double damping_ratio_from_restitution(double e)
   if (!(e > 0.0)) return 2.0 * std::sqrt(5.0 / 6.0);
   const double l = std::log(e);
   return 2.0 * std::sqrt(5.0 / 6.0) * (-l) / std::sqrt(pi * pi + l * l);
+}
+
+// Restitution of the damped Hertz contact whose total force is clamped at F >= 0 (pair_style
+// pdem/hertz/mindlin limit_damping): the contact ends when F_el − C_n v_n reaches 0 while the
+// spheres separate, before D = 0, so the dashpot never pulls and e is higher than the formula
+// above says. Like the unclamped one the clamped equation has no velocity scale: with D = L x,
+// t = T tau, L/T the impact speed and T = (m*/(2 E* sqrt R*))^(2/5) it reads
+//   x'' = −(2/3) x^{3/2} − psi x^{1/4} x',   x(0) = 0, x'(0) = 1,
+// and e = −x' when the force first reaches zero (or x reaches 0). Integrated here by classical
+// Runge–Kutta with `steps_per_unit` steps per unit of tau (the elastic contact lasts 2.94): the
+// error is O(h) from the x^{1/4} factor at the start, 3e-6 in e at the default.
+inline double clamped_contact_restitution(double psi, int steps_per_unit = 4000)
+{
+  const double h = 1.0 / steps_per_unit;
+  // Clamped force per unit mass (x' > 0 while approaching, so the dashpot adds then).
+  auto force = [psi](double x, double u) {
+    if (!(x > 0.0)) return 0.0;
+    const double sx = std::sqrt(x);
+    return std::max((2.0 / 3.0) * x * sx + psi * std::sqrt(sx) * u, 0.0);
+  };
+  double x = 0.0, u = 1.0;
+  for (long step = 0; step < 100L * steps_per_unit; ++step) {    // a contact lasts < 3 units
+    const double a1 = -force(x, u);
+    const double a2 = -force(x + 0.5 * h * u, u + 0.5 * h * a1);
+    const double a3 = -force(x + 0.5 * h * (u + 0.5 * h * a1), u + 0.5 * h * a2);
+    const double a4 = -force(x + h * (u + 0.5 * h * a2), u + h * a3);
+    x += h * (u + h * (a1 + a2 + a3) / 6.0);
+    u += h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0;
+    if (u < 0.0 && force(x, u) <= 0.0) return -u;    // separating with no force left: free flight
+  }
+  return -u;
+}
+
+// The damping ratio for which the clamped contact above restitutes e, by bisection on a bracket
+// where clamped_contact_restitution decreases monotonically (psi in [0, 64]: e from 1 down to
+// about 3e-4). e >= 1 gives 0; e below the bracket's end gives its end.
+inline double damping_ratio_from_clamped_restitution(double e)
+{
+  if (e >= 1.0) return 0.0;
+  double lo = 0.0, hi = 64.0;
+  for (int it = 0; it < 50 && hi - lo > 1e-9 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (clamped_contact_restitution(mid) > e) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 // ---- elastic Hertz impact, closed form (Johnson 1985 §11.1; doc/theory.md 3.12) -------------
@@ -284,6 +331,22 @@ inline double hertz_elastic_energy(const ContactPair &p, double D)
 
 // ---- tangential (Mindlin no-slip stiffness + Coulomb cap) -----------------------------------
 
+// The normal force that bounds friction (the Coulomb cap lambda F_b) and rolling resistance.
+// Chosen so that a contact that slides throughout gives the rigid-body impulse ratio J_t = lambda
+// J_n, J_n = ∫F dt the normal impulse (doc/theory.md 3.7):
+//   * clamped (AllowTensile = false): F_b = F >= 0, the total force, whose integral is J_n;
+//   * tensile allowed: F_b = F_el. The dashpot's impulse over a contact that opens and closes at
+//     D = 0 is ∫C_n(D) (dD/dt) dt = ∫C_n(D) dD = 0, so ∫F_el dt = J_n exactly. |F| would let the
+//     dashpot's pull raise the cap (J_t/J_n − lambda = +6.7% of lambda at e = 0.5), and max(F, 0)
+//     would still count the dashpot's push without its pull (+3.4%).
+// F_b >= 0 in both cases, so friction never takes a tensile force for its bound.
+template <bool AllowTensile>
+inline double friction_bounding_force(const NormalForce &nf)
+{
+  if constexpr (AllowTensile) return nf.F_el;
+  return nf.F;
+}
+
 // Step (a): bring an old history vector into the current tangent plane (normal n), keeping its
 // magnitude: the pair has rotated as a whole, the stored spring must not shrink.  A history
 // parallel to n (degenerate) is dropped.
@@ -311,9 +374,10 @@ inline double mindlin_spring_energy(const ContactPair &p, double D, const double
 }
 
 // Steps (a)–(d) for one time step.  history: tangential displacement D_t (in/out).
-// v_t: tangential relative contact velocity of i w.r.t. j; Fn_abs: |F_n| for the Coulomb cap.
+// v_t: tangential relative contact velocity of i w.r.t. j; Fn_abs: the normal force that bounds
+// friction (friction_bounding_force; >= 0).
 //   (a) rotate history into the tangent plane, (b) D_t += v_t dt, (c) F_t = −K_t D_t − C_t v_t,
-//   (d) if |F_t| > lambda |F_n|: F_t *= lambda |F_n| / |F_t|, D_t = −(F_t + C_t v_t)/K_t.
+//   (d) if |F_t| > lambda |F_n|: F_t *= lambda |F_n| / |F_t|, D_t = −F_t/K_t.
 // K_t = 8 G* sqrt(R* D), C_t = psi_t sqrt(m* K_t).  Returns true when the contact slid.
 // Damped = false removes C_t; Coulomb = false removes the cap (infinitely rough contact).
 template <bool Damped, bool Coulomb = true>
@@ -340,14 +404,12 @@ inline bool mindlin_tangential(const ContactPair &p, double D, double Fn_abs, co
     if (F2 > Fmax * Fmax) {
       const double s = Fmax / std::sqrt(F2);
       for (int k = 0; k < 3; ++k) F_t[k] *= s;
-      // keep the spring consistent with the sliding force, so that on reversal the contact
-      // sticks again from the Coulomb limit instead of from a stretched, unphysical spring
-      for (int k = 0; k < 3; ++k) {
-        if constexpr (Damped)
-          history[k] = -(F_t[k] + C_t * v_t[k]) / K_t;
-        else
-          history[k] = -F_t[k] / K_t;
-      }
+      // While sliding the spring alone carries the Coulomb force, D_t = −F_t/K_t: on reversal the
+      // contact sticks again from the Coulomb limit. (Leaving the dashpot its share, D_t = −(F_t +
+      // C_t v_t)/K_t, stores a spring opposite to the slip whenever C_t |v_t| exceeds the cap, as
+      // at the start of a fast sliding impact; with K_t growing by sqrt(D) the next step's friction
+      // then points along the slip: J_t came out 13% short of lambda J_n at e = 0.5.)
+      for (int k = 0; k < 3; ++k) history[k] = -F_t[k] / K_t;
       return true;
     }
   }
@@ -377,6 +439,7 @@ struct PairResult {
   double T_i[3] = {0.0, 0.0, 0.0};  // torque on i
   double T_j[3] = {0.0, 0.0, 0.0};  // torque on j
   double F_n = 0.0;                 // normal force magnitude along n (signed if tensile allowed)
+  double F_bound = 0.0;             // the normal force that bounds friction and rolling (>= 0)
   bool slid = false;
 };
 
@@ -393,14 +456,14 @@ inline PairResult hertz_mindlin_pair(const ContactPair &p, const ContactGeometry
   const double v_n = normal_rate(v_i, v_j, g.n);
   const NormalForce nf = hertz_normal<NormalDamping, AllowTensile>(p, g.D, v_n);
   r.F_n = nf.F;
+  r.F_bound = friction_bounding_force<AllowTensile>(nf);
   for (int k = 0; k < 3; ++k) r.F_i[k] = nf.F * g.n[k];
 
   if constexpr (Friction) {
     double v_rel[3], v_t[3], F_t[3];
     contact_velocity(v_i, v_j, w_i, w_j, g.n, g.a_i, g.a_j, v_rel);
     tangential_part(v_rel, g.n, v_t);
-    r.slid = mindlin_tangential<TangentialDamping, true>(p, g.D, std::fabs(nf.F), g.n, v_t, dt,
-                                                         history, F_t);
+    r.slid = mindlin_tangential<TangentialDamping, true>(p, g.D, r.F_bound, g.n, v_t, dt, history, F_t);
     for (int k = 0; k < 3; ++k) r.F_i[k] += F_t[k];
     contact_torques(g.n, F_t, g.a_i, g.a_j, r.T_i, r.T_j);
   }

@@ -340,7 +340,7 @@ TEST(MindlinTangential, StickIsLinearSpring)
 TEST(MindlinTangential, SlipIsCappedAtCoulombAndHistoryIsReset)
 {
   // A displacement far beyond the stick range: |F_t| = lambda |F_n| (rel. 1e-14, roundings) and
-  // the stored history must reproduce the capped force (D_t = −(F_t + C_t v_t)/K_t).
+  // the stored spring alone carries the capped force (D_t = −F_t/K_t), damped or not.
   const double n[3] = {0.0, 0.0, 1.0}, vt[3] = {2.0, 1.0, 0.0}, dt = 1e-5, D = 2e-6;
   const double Fn = 4.0 / 3.0 * TPAIR.E_star * std::sqrt(TPAIR.R_star) * std::pow(D, 1.5);
   const double K_t = 8.0 * TPAIR.G_star * std::sqrt(TPAIR.R_star * D);
@@ -353,8 +353,7 @@ TEST(MindlinTangential, SlipIsCappedAtCoulombAndHistoryIsReset)
     EXPECT_NEAR(norm3(F), p.lambda * Fn, 1e-14 * p.lambda * Fn);
     // opposes the sliding direction
     EXPECT_NEAR(dot3(F, vt) / (norm3(F) * norm3(vt)), -1.0, 1e-14);
-    const double C_t = p.psi_t * std::sqrt(p.m_star * K_t);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(-K_t * h[k] - C_t * vt[k], F[k], 1e-13 * norm3(F));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(-K_t * h[k], F[k], 1e-13 * norm3(F));
   }
 }
 
@@ -631,6 +630,98 @@ TEST(HertzMindlinPair, SlidingSphereOnFlatRollsAtFiveSevenths)
   // residual stick vibration has a velocity amplitude < 1e-3 v0.
   EXPECT_LT(rel_err(v[0], 5.0 / 7.0 * v0), 1e-2);
   EXPECT_LT(rel_err(w[1] * R, 5.0 / 7.0 * v0), 1e-2);
+}
+
+// ==========================================================================================
+// Oblique impact in gross sliding: the rigid-body impulse ratio J_t = lambda J_n
+// ==========================================================================================
+
+namespace {
+// A steel sphere (R = 1 cm, no spin, no gravity) hits a steel half-space (n = +z) at normal speed
+// vn and tangential speed vt. Returns the impulse ratio J_t / J_n, measured from the change of
+// the centre velocity, and the restitution. psi: the normal and tangential damping ratio.
+template <bool AllowTensile>
+std::pair<double, double> oblique_on_flat(double vn, double vt, double psi, double lambda, double dt_over_tc)
+{
+  const double R = 0.01;
+  const SphereProps s = steel_sphere(R);
+  const SphereProps wall{E_STEEL, NU_STEEL, shear_modulus_from(E_STEEL, NU_STEEL), INFINITY, INFINITY};
+  const ContactPair p = make_contact_pair(s, wall, psi, psi, lambda);
+  const double I = 0.4 * s.m * R * R;
+  const double dt = dt_over_tc * hertz_contact_time(p.m_star, p.E_star, p.R_star, vn);
+  double x[3] = {0.0, 0.0, R + 2.5 * vn * dt}, v[3] = {vt, 0.0, -vn}, w[3] = {0.0, 0.0, 0.0};
+  double f[3] = {0.0, 0.0, 0.0}, T[3] = {0.0, 0.0, 0.0}, h[3] = {0.0, 0.0, 0.0};
+  const double zero[3] = {0.0, 0.0, 0.0};
+  bool touched = false;
+  for (long step = 0; step < 1000000L; ++step) {
+    for (int k = 0; k < 3; ++k) {
+      v[k] += 0.5 * dt * f[k] / s.m;
+      w[k] += 0.5 * dt * T[k] / I;
+      x[k] += dt * v[k];
+    }
+    ContactGeometry geo;
+    geo.n[2] = 1.0;
+    geo.D = R - x[2];
+    geo.a_i = R - 0.5 * geo.D;
+    for (int k = 0; k < 3; ++k) f[k] = T[k] = 0.0;
+    if (geo.D > 0.0) {
+      touched = true;
+      const PairResult r = hertz_mindlin_pair<true, true, true, AllowTensile>(p, geo, v, zero, w, zero, dt, h);
+      for (int k = 0; k < 3; ++k) f[k] = r.F_i[k], T[k] = r.T_i[k];
+    }
+    for (int k = 0; k < 3; ++k) {
+      v[k] += 0.5 * dt * f[k] / s.m;
+      w[k] += 0.5 * dt * T[k] / I;
+    }
+    if (touched && geo.D <= 0.0) break;
+  }
+  return {(vt - v[0]) / (v[2] + vn), v[2] / vn};
+}
+}  // namespace
+
+TEST(HertzMindlinPair, GrossSlidingGivesTheRigidBodyImpulseRatio)
+{
+  // A sphere that slides throughout the contact receives J_t = lambda J_n (rigid-body impact with
+  // Coulomb friction, e.g. Stronge, "Impact Mechanics", 2000, ch. 4). It slides throughout when
+  // the contact point's slip, which friction and the spin it gives reduce by J_t/m + R² J_t/I =
+  // 3.5 J_t/m, never reaches zero: vt > 3.5 lambda (1 + e) vn. Checked from 1.5 to 20 times that
+  // angle, for e = 0.1–0.95, with the tensile end of the default contact and with the clamp, each
+  // with its own damping ratio for e. Tolerance 1% (the bound); at t_c/1000 the Verlet
+  // step makes the dashpot impulse's closed-path integral vanish to O(dt), observed < 1e-3. The
+  // rule it replaces (lambda |F|) is 6.7% high at e = 0.5 with the tensile end, and 28% at e = 0.1.
+  const double lambda = 0.3, vn = 1.0;
+  for (double e : {0.1, 0.3, 0.5, 0.7, 0.95}) {
+    const double threshold = 3.5 * lambda * (1.0 + e) * vn;
+    for (double times : {1.5, 4.0, 20.0}) {
+      const auto [ratio_t, e_t] =
+          oblique_on_flat<true>(vn, times * threshold, damping_ratio_from_restitution(e), lambda, 1e-3);
+      const auto [ratio_c, e_c] =
+          oblique_on_flat<false>(vn, times * threshold, damping_ratio_from_clamped_restitution(e), lambda, 1e-3);
+      std::printf("  e %.2f vt/vn %6.2f: J_t/(lambda J_n) tensile end %.5f (e %.4f), clamped %.5f (e %.4f)\n", e,
+                  times * threshold / vn, ratio_t / lambda, e_t, ratio_c / lambda, e_c);
+      EXPECT_NEAR(ratio_t / lambda, 1.0, 1e-2) << "tensile end, e " << e << ", vt/vn " << times * threshold;
+      EXPECT_NEAR(ratio_c / lambda, 1.0, 1e-2) << "clamped, e " << e << ", vt/vn " << times * threshold;
+    }
+  }
+}
+
+TEST(HertzNormal, ClampedContactRestitutesTheRequestedE)
+{
+  // damping_ratio_from_clamped_restitution solves the clamped equation by its own RK4; here the
+  // velocity-Verlet impact of two spheres (a different integrator, dimensional, at 1 and 10 m/s)
+  // with that psi and the clamp must leave at e within 1e-3 (the bound) over e = 0.1–0.95.
+  // The Verlet half-step velocity in the dashpot is an O(dt) error, about 2e-4 at t_c/4000.
+  for (double e : {0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 0.95}) {
+    const double psi = damping_ratio_from_clamped_restitution(e);
+    EXPECT_GT(psi, damping_ratio_from_restitution(e)) << "the clamp needs more damping for the same e";
+    for (double v : {1.0, 10.0}) {
+      const ImpactResult r = impact_1d<true, false>(steel_sphere(0.01), steel_sphere(0.01), v, psi, 1.0 / 4000.0);
+      const double e_meas = r.v_rel_out / r.v_rel_in;
+      std::printf("  clamped with its own psi %.5f: e_req %.2f v %4.1f  e_meas %.5f\n", psi, e, v, e_meas);
+      EXPECT_NEAR(e_meas, e, 1e-3) << "e=" << e << " v=" << v;
+    }
+  }
+  EXPECT_EQ(damping_ratio_from_clamped_restitution(1.0), 0.0);
 }
 
 // ==========================================================================================

@@ -363,8 +363,9 @@ TEST(ErosionStream, SphereInsertedDuringARunIsSeenByTheTarget)
 // evaporate. The example's material would be pulverised in a block this small (its debris then
 // blocks the inlet): this block is ten times tougher (G0 = 100 J/m^2) and breaks only near the
 // contacts. Three loose points of the target lie beside the block, so that the eroded mass is not
-// zero from the start. At every check: removed = inserted - present, no atom lost (atoms =
-// before + inserted - removed), target mass = main body + eroded, target mass unchanged.
+// zero from the start (the last sphere, slowed among the debris, leaves at step 52,500 on 1 rank).
+// At every check: removed = inserted - present, no atom lost (atoms = before + inserted -
+// removed), target mass = main body + eroded, target mass unchanged.
 TEST(ErosionStream, SpentSpheresAreRemovedAndCountedAndMassIsConserved)
 {
   Stream s;
@@ -385,7 +386,7 @@ TEST(ErosionStream, SpentSpheresAreRemovedAndCountedAndMassIsConserved)
   EXPECT_NEAR(target_mass, (n_target + s.loose) * rho_pd * dx * dx * dx, tol);
   double eroded = 0.0;
   int removed = 0;
-  for (int chunk = 0; chunk < 800 && !::testing::Test::HasFailure(); chunk++) {
+  for (int chunk = 0; chunk < 1600 && !::testing::Test::HasFailure(); chunk++) {
     lmp.run("run 50 post no");
     const int ins = inserted(lmp), present = static_cast<int>(std::lround(lmp.equal_variable("present")));
     removed = static_cast<int>(std::lround(lmp.equal_variable("removed")));

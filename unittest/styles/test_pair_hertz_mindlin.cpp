@@ -206,30 +206,31 @@ TEST(PairHertzMindlin, RestitutionIsTheRequestedOne)
       EXPECT_NEAR(-got.v_out / got.v_in, e, 0.01 * e) << "e = " << e << ", v = " << v;
     }
   }
-  // limit_damping clamps the force at zero: the contact ends early, before the dashpot has pulled,
-  // so the spheres leave faster than e (a documented consequence, not an error).
-  const double e = 0.5, v = 1.0;
-  const Hertz h{0.5 * m, 0.5 * R, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), v};
-  LammpsSession lmp;
-  lmp.run(two_spheres(R, 1e-6, v, fmt::format("pair_coeff 1 1 E {} nu {} restitution {}", E_steel, nu_steel, e),
-                      "pdem/hertz/mindlin limit_damping"));
-  lmp.run(fmt::format("timestep {}", h.time() / 2000.0));
-  lmp.run("run 8000");
-  const auto vel = lmp.gather("v", 3);
-  const double e_clamped = (vel[3] - vel[0]) / v;
-  EXPECT_GT(e_clamped, e * 1.02);
-  EXPECT_LT(e_clamped, e * 1.3);
+  // limit_damping clamps the force at zero: the contact ends before D = 0, without the dashpot's
+  // pull, and takes its damping ratio from the clamped equation (laws/hertz_mindlin.h): the
+  // requested e within 1e-3 (issue #26) over e = 0.1-0.95; the Verlet half-step error is about
+  // 2e-4 at t_c/4000.
+  for (double e : {0.1, 0.5, 0.95}) {
+    const double v = 1.0;
+    const Hertz h{0.5 * m, 0.5 * R, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), v};
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, 1e-6, v, fmt::format("pair_coeff 1 1 E {} nu {} restitution {}", E_steel, nu_steel, e),
+                        "pdem/hertz/mindlin limit_damping"));
+    lmp.run(fmt::format("timestep {}", h.time() / 4000.0));
+    lmp.run("run 12000");
+    const auto vel = lmp.gather("v", 3);
+    EXPECT_NEAR((vel[3] - vel[0]) / v, e, 1e-3) << "limit_damping, e = " << e;
+  }
 }
 
 namespace {
 
-// A sphere on a bed (a sphere of radius 100 m, effectively flat, not integrated), under gravity.
-std::string sphere_on_bed(double R, double v0, const std::string &coeff, const std::string &preamble = "")
+// A steel ball of radius R over a bed (a steel sphere of radius 100 m, effectively flat, not
+// integrated), its lowest point at height z0 - R over the bed's top, moving at (vx, 0, vz).
+std::string ball_over_bed(double R, double z0, double vx, double vz, const std::string &pair_lines,
+                          const std::string &extra = "", const std::string &preamble = "")
 {
   const double Rb = 100.0;
-  const double m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
-  const double E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), R_star = R * Rb / (R + Rb);
-  const double D_eq = std::pow(m * 9.81 / (4.0 / 3.0 * E_star * std::sqrt(R_star)), 2.0 / 3.0);
   return fmt::format(R"({7}
 units si
 atom_style sphere
@@ -244,14 +245,23 @@ set type 2 diameter {2}
 set type 1 diameter {3}
 set group all density {4}
 velocity all set 0 0 0 units box
-set atom 2 vx {5}
+set atom 2 vx {5} vz {8}
 group ball type 1
-pair_style pdem/hertz/mindlin
 {6}
-fix grav ball gravity 9.81 vector 0 0 -1
+{9}
 fix nve ball nve/sphere
 )",
-                     -Rb, R - D_eq, 2 * Rb, 2 * R, rho_steel, v0, coeff, preamble);
+                     -Rb, z0, 2 * Rb, 2 * R, rho_steel, vx, pair_lines, preamble, vz, extra);
+}
+
+// The ball resting at its static overlap on the bed under gravity, launched at v0 along x.
+std::string sphere_on_bed(double R, double v0, const std::string &coeff, const std::string &preamble = "")
+{
+  const double m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  const double E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), R_star = R * 100.0 / (R + 100.0);
+  const double D_eq = std::pow(m * 9.81 / (4.0 / 3.0 * E_star * std::sqrt(R_star)), 2.0 / 3.0);
+  return ball_over_bed(R, R - D_eq, v0, 0.0, "pair_style pdem/hertz/mindlin\n" + coeff,
+                       "fix grav ball gravity 9.81 vector 0 0 -1", preamble);
 }
 
 }    // namespace
@@ -279,6 +289,41 @@ TEST(PairHertzMindlin, SlidingSphereStartsRollingAtFiveSevenths)
   if (lmp.rank() == 0) std::printf("rolling: v = %.6f, omega R = %.6f (5/7 v0 = %.6f)\n", vx, wy * R, 5.0 / 7.0 * v0);
   EXPECT_NEAR(vx, 5.0 / 7.0 * v0, 0.01 * v0);
   EXPECT_NEAR(wy * R, vx, 0.01 * v0) << "rolls without slipping";
+}
+
+// An oblique impact that slides throughout receives the rigid-body impulse ratio J_t = mu J_n
+// (Coulomb friction in a rigid-body impact, e.g. Stronge, "Impact Mechanics", 2000, ch. 4), with
+// the contact's tensile end (the default) and with limit_damping: the Coulomb bound is the normal
+// force whose integral is the normal impulse (doc/theory.md 3.7). A ball without spin slides
+// throughout when its tangential speed exceeds 3.5 mu (1 + e) times the normal one (the slip it
+// loses is J_t/m + R^2 J_t/I = 3.5 J_t/m). Tolerance 1% (issue #26); observed within 2e-3, the
+// O(dt) error of the dashpot's impulse at t_c/1000.
+TEST(PairHertzMindlin, GrossSlidingImpactGivesTheRigidBodyImpulseRatio)
+{
+  const double R = 0.01, vn = 1.0, mu = 0.3, m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  const double E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel));    // the bed is steel too
+  const Hertz h{m, R, 2.0 * E_star, vn};
+  const double dt = h.time() / 1000.0;
+  for (const char *style : {"pdem/hertz/mindlin", "pdem/hertz/mindlin limit_damping"}) {
+    for (double e : {0.1, 0.5, 0.9}) {
+      for (double times : {1.5, 10.0}) {
+        const double vt = times * 3.5 * mu * (1.0 + e) * vn;
+        LammpsSession lmp;
+        lmp.run(ball_over_bed(R, R + 2.5 * vn * dt, vt, -vn,
+                              fmt::format("pair_style {}\npair_coeff * * E {} nu {} restitution {} friction {}", style,
+                                          E_steel, nu_steel, e, mu)));
+        lmp.run(fmt::format("timestep {}\nrun {}", dt, 4000));
+        const auto v = lmp.gather("v", 3);
+        const double J_t = m * (vt - v[3]), J_n = m * (v[5] + vn);
+        if (lmp.rank() == 0)
+          std::printf("%s: e %.1f vt/vn %5.2f: J_t/(mu J_n) %.5f, e out %.4f\n", style, e, vt / vn, J_t / (mu * J_n),
+                      v[5] / vn);
+        EXPECT_GT(v[5], 0.0) << "the ball has left the bed";
+        EXPECT_NEAR(J_t / (mu * J_n), 1.0, 0.01) << style << ", e " << e << ", vt/vn " << vt / vn;
+        EXPECT_NEAR(v[5] / vn, e, 0.01 * e) << "restitution, " << style;
+      }
+    }
+  }
 }
 
 namespace {
