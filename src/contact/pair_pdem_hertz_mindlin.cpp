@@ -215,7 +215,7 @@ void PairHertzMindlin::derive_pair(int i, int j)
   auto own_psi = [&](int a, int b) {
     if (given(damping_in[a][b])) return damping_in[a][b];
     if (given(restitution_in[a][b]))
-      return limit_damping ? laws::damping_ratio_from_clamped_restitution(restitution_in[a][b])
+      return limit_damping ? clamped_damping_ratio(restitution_in[a][b])
                            : laws::damping_ratio_from_restitution(restitution_in[a][b]);
     return not_given;
   };
@@ -229,6 +229,14 @@ void PairHertzMindlin::derive_pair(int i, int j)
   psi_t[i][j] = psi_t[j][i] = pair_or_mean(tangential_damping_in, i, j, pn);
   friction[i][j] = friction[j][i] = pair_or_mean(friction_in, i, j, 0.0);
   rolling[i][j] = rolling[j][i] = pair_or_mean(rolling_in, i, j, 0.0);
+}
+
+double PairHertzMindlin::clamped_damping_ratio(double e)
+{
+  auto found = clamped_psi_of_restitution.find(e);
+  if (found == clamped_psi_of_restitution.end())
+    found = clamped_psi_of_restitution.emplace(e, laws::damping_ratio_from_clamped_restitution(e)).first;
+  return found->second;
 }
 
 void PairHertzMindlin::init_style()

@@ -7,6 +7,7 @@
 
 #include "pair.h"
 
+#include <map>
 #include <vector>
 
 namespace PDEM {
@@ -60,6 +61,10 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   double *max_radius = nullptr;
 
   bool any_damping = false, any_friction = false, any_rolling = false;
+  // Damping ratio of a clamped contact (limit_damping) per restitution: an integration of about
+  // 25 ms, kept across the runs of a deck (a deck of `run 1` loops calls init_one every step).
+  std::map<double, double> clamped_psi_of_restitution;
+  double clamped_damping_ratio(double e);
   int history_size = 0;    // doubles per contact: tangential (3) + rolling (3)
   FixContacts *contacts = nullptr;
   FixBonds *bonds = nullptr;    // pdem/pmb's families, to skip bonded PD-PD pairs
