@@ -91,6 +91,9 @@ EFFECTS = [
     ("PD-PD contact", dict(pdpd="pair_coeff 1 1 pdem/hertz/mindlin E 22.35e9 nu 0.25"), None),
     ("adaptive dt (every step)", dict(extra="fix dt all pdem/adapt 1 pd 0.8 contact 50"), None),
     ("HDF5 output every 100 steps", dict(extra="fix out all pdem/damage 100 out.h5"), None),
+    # A rigid floor just under the block (fix pdem/wall, with friction): every point checked each step.
+    ("rigid wall under the block", dict(extra="fix floor all pdem/wall zplane -0.0005 NULL E 206e9 nu 0.28 "
+                                              "restitution 0.9 friction 0.3"), None),
 ]
 
 

@@ -44,6 +44,7 @@ pdem_style_test(test_plugin_refusal styles/test_plugin_refusal.cpp)
 pdem_style_test(test_pair_pmb styles/test_pair_pmb.cpp NP 2)
 pdem_style_test(test_pair_hertz_mindlin styles/test_pair_hertz_mindlin.cpp NP 2)
 pdem_style_test(test_fix_adapt styles/test_fix_adapt.cpp NP 2)
+pdem_style_test(test_fix_wall styles/test_fix_wall.cpp NP 2)
 pdem_style_test(test_fix_damage styles/test_fix_damage.cpp NP 2)
 pdem_style_test(test_stability styles/test_stability.cpp NP 2)
 # 1 rank against 4 and 8 (oversubscribed on a 2-core machine): the impact scene before its first break.

@@ -231,6 +231,15 @@ void PairHertzMindlin::derive_pair(int i, int j)
   rolling[i][j] = rolling[j][i] = pair_or_mean(rolling_in, i, j, 0.0);
 }
 
+bool PairHertzMindlin::type_material(int type, double &E, double &nu, double &G) const
+{
+  if (!allocated || type < 1 || type > atom->ntypes || !given(youngs[type]) || !given(poisson[type])) return false;
+  E = youngs[type];
+  nu = poisson[type];
+  G = given(shear[type]) ? shear[type] : laws::shear_modulus_from(E, nu);
+  return true;
+}
+
 double PairHertzMindlin::clamped_damping_ratio(double e)
 {
   auto found = clamped_psi_of_restitution.find(e);
@@ -585,7 +594,6 @@ void PairHertzMindlin::add_broken_pairs()
 
 double PairHertzMindlin::contact_time_step(double steps)
 {
-  constexpr double pi = 3.14159265358979323846;
   double local = HUGE_VAL;
   double **x = atom->x, **v = atom->v;
   const double *radius = atom->radius, *rmass = atom->rmass;
@@ -603,21 +611,13 @@ double PairHertzMindlin::contact_time_step(double steps)
         const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (dist <= 0.0) continue;
         const double gap = dist - (radius[i] + radius[j]);
-        const double m_star = laws::effective_mass(rmass[i], rmass[j]);
-        const double R_star = laws::effective_radius(radius[i], radius[j]);
-        const double E_star = e_star[type[i]][type[j]];
-        double limit = HUGE_VAL;
-        if (gap < 0.0) {
-          const double K_n = 2.0 * E_star * std::sqrt(R_star * -gap);
-          limit = pi * std::sqrt(m_star / K_n) / steps;
-        } else {
-          const double closing = -((v[i][0] - v[j][0]) * d[0] + (v[i][1] - v[j][1]) * d[1] +
-                                   (v[i][2] - v[j][2]) * d[2]) / dist;
-          if (closing <= 0.0) continue;
-          // Time to close the gap plus 1/steps of the Hertz overlap: (gap + D_max/steps)/closing.
-          limit = gap / closing + laws::hertz_max_overlap_per_speed(m_star, E_star, R_star, closing) / steps;
-        }
-        local = std::min(local, limit);    // bonded PD pairs are not candidates (they never touch)
+        const double closing =
+            -((v[i][0] - v[j][0]) * d[0] + (v[i][1] - v[j][1]) * d[1] + (v[i][2] - v[j][2]) * d[2]) / dist;
+        // Bonded PD pairs are not candidates (they never touch).
+        local = std::min(local, laws::contact_step_limit(laws::effective_mass(rmass[i], rmass[j]),
+                                                         e_star[type[i]][type[j]],
+                                                         laws::effective_radius(radius[i], radius[j]), gap,
+                                                         closing, steps));
       }
     }
   }

@@ -40,6 +40,10 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
 
   static constexpr const char *contacts_fix_id = "PDEM_CONTACTS";
 
+  // The material a pair_coeff line gave a type (G from E and nu unless given); false if none.
+  // Walls (fix pdem/wall) meet the type's atoms with it.
+  bool type_material(int type, double &E, double &nu, double &G) const;
+
   // Force each local atom receives from DEM spheres (partners of a type without pdem/pmb
   // coefficients), 3 values per local atom. Recorded only while asked for: a compute asks in its
   // init(), for that run; the values belong to step sphere_contact_force_step().

@@ -6,10 +6,13 @@
 
 #include "fix.h"
 
+#include <vector>
+
 namespace PDEM {
 
 class BondedModel;
 class PairHertzMindlin;
+class FixWall;
 
 class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
  public:
@@ -49,6 +52,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
 
   BondedModel *pd_model = nullptr;
   PairHertzMindlin *contact = nullptr;
+  std::vector<FixWall *> walls;    // fix pdem/wall: their contacts are resolved like the pair's
 
   void adapt();
   double displacement_limit() const;

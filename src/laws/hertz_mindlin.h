@@ -194,6 +194,19 @@ inline double hertz_contact_time(double m_star, double E_star, double R_star, do
   return 2.9432751843247 * hertz_max_overlap_per_speed(m_star, E_star, R_star, v);
 }
 
+// Largest step that resolves one contact (fix pdem/adapt, doc/theory.md 4.2): touching (gap < 0,
+// overlap −gap), `steps` steps per half period pi sqrt(m*/K_n); approaching at `closing` > 0, the
+// time to close the gap plus 1/steps of the Hertz peak overlap at that speed, so that the first
+// step in contact overlaps at most D_max/steps. HUGE_VAL for a pair that separates.
+inline double contact_step_limit(double m_star, double E_star, double R_star, double gap, double closing,
+                                 double steps)
+{
+  const double pi = 3.14159265358979323846;
+  if (gap < 0.0) return pi * std::sqrt(m_star / (2.0 * E_star * std::sqrt(R_star * -gap))) / steps;
+  if (!(closing > 0.0)) return HUGE_VAL;
+  return gap / closing + hertz_max_overlap_per_speed(m_star, E_star, R_star, closing) / steps;
+}
+
 // ---- pair constants, derived once ----------------------------------------------------------
 
 struct ContactPair {

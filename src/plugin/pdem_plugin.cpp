@@ -6,6 +6,7 @@
 #include "utils.h"
 
 #include "contact/fix_pdem_contacts.h"
+#include "contact/fix_pdem_wall.h"
 #include "contact/pair_pdem_hertz_mindlin.h"
 #include "fix/fix_pdem_adapt.h"
 #include "fix/fix_pdem_damage.h"
@@ -45,6 +46,8 @@ const StyleEntry pdem_styles[] = {
      create<PDEM::PairHertzMindlin>, nullptr},
     {"fix", "PDEM/CONTACTS", "PDEM contact history (internal, created by pair pdem/hertz/mindlin)", nullptr,
      create<PDEM::FixContacts>},
+    {"fix", "pdem/wall", "PDEM Hertz-Mindlin contact with rigid walls (planes, z cylinder)", nullptr,
+     create<PDEM::FixWall>},
     {"fix", "pdem/adapt", "PDEM adaptive time step (PD stability, contact resolution, displacement)", nullptr,
      create<PDEM::FixAdaptiveTimeStep>},
     // pdem/output says what the fix is (an HDF5 + XDMF writer); pdem/damage, its first name, stays.
