@@ -107,6 +107,22 @@ CASES = [
     ("contact: no ghost velocities", SPHERES.replace("comm_modify vel yes\n", "") + HM + "run 0\n", "needs ghost velocities"),
     ("contact: atom style without radius", PD.replace("atom_style hybrid sphere peri", "atom_style peri")
      .replace("set type 1 diameter 0.001\n", "") + HM + "run 0\n", "needs sphere radius"),
+    # A PD point with LAMMPS's default diameter (1 m) sent neighbor multi binning without end.
+    ("contact: PD point radius beyond the horizon", PD + "pair_style hybrid/overlay pdem/pmb 0.0030001 pdem/hertz/mindlin\n"
+     "pair_coeff * * pdem/pmb E 22.35e9 rho 2200 s0 5e-4\npair_coeff * * pdem/hertz/mindlin E 22.35e9 nu 0.25\n"
+     "set atom 7 diameter 1.0\nneighbor 0.0001 multi\nrun 0\n", "PD type 1 has a contact radius of 0.5, beyond"),
+    ("contact: fix deposit of PD points without a diameter", PD + "pair_style hybrid/overlay pdem/pmb 0.0030001 "
+     "pdem/hertz/mindlin\npair_coeff * * pdem/pmb E 22.35e9 rho 2200 s0 5e-4\n"
+     "pair_coeff * * pdem/hertz/mindlin E 22.35e9 nu 0.25\nregion top block 0 4 0 4 3.2 3.8\n"
+     "fix d all deposit 1 1 10 12345 region top\nneighbor 0.0001 multi\nfix nve all nve\nrun 20\n",
+     "PD type 1 has a contact radius of 0.5"),
+    # fix pdem/wall
+    ("wall: no wall style", SPHERES + HM + "fix w all pdem/wall\n", "expected 'fix ID group pdem/wall"),
+    ("wall: no material", SPHERES + HM + "fix w all pdem/wall zplane 0 NULL\n", "needs the wall's E and nu"),
+    ("wall: through an atom", SPHERES + HM + "fix w all pdem/wall zplane 0.6 NULL E 206e9 nu 0.28\nfix nve all nve/sphere\n"
+     "run 1\n", "has its centre at or beyond the lo wall zplane at 0.6"),
+    ("wall: without the contact pair", SPHERES + "pair_style zero 0.01\npair_coeff * *\n"
+     "fix w all pdem/wall zplane 0 NULL E 206e9 nu 0.28\nrun 0\n", "from pair style pdem/hertz/mindlin"),
     # fix pdem/adapt
     ("adapt: no N", SPHERES + HM + "fix a all pdem/adapt\n", "expected 'fix ID group pdem/adapt N"),
     ("adapt: dtmin above dtmax", SPHERES + HM + "fix a all pdem/adapt 1 dtmin 1e-6 dtmax 1e-8\n", "is larger than dtmax"),

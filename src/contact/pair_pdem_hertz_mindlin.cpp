@@ -316,6 +316,17 @@ void PairHertzMindlin::init_style()
         const auto *radius = static_cast<const double *>(fix->extract("radius", type_in_dim_out));
         if (radius && type_in_dim_out == 0) max_radius[t] = std::max(max_radius[t], *radius);
       }
+  // A PD point's contact radius is about half its spacing, well inside its horizon. One beyond the
+  // horizon is a missing 'set ... diameter' (LAMMPS's default diameter is 1, as a fix deposit or
+  // fix pour insert gives without one): its contact cutoff would send neighbor multi binning a box
+  // of such spheres for ever.
+  if (const BondedModel *model = BondedModel::of(lmp))
+    for (int t = 1; t <= atom->ntypes; t++)
+      if (pd_type[t] && touches_any(t) && max_radius[t] > model->horizon_length())
+        error->all(FLERR, "Pair pdem/hertz/mindlin: PD type {} has a contact radius of {}, beyond the {} horizon {}: "
+                          "a PD point's radius is about half its spacing ('set type {} diameter <spacing>'; fix "
+                          "deposit and fix pour need a diameter for PD types)",
+                   t, max_radius[t], model->style_name(), model->horizon_length(), t);
 }
 
 bool PairHertzMindlin::touches_any(int t) const
