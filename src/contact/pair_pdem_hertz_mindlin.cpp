@@ -287,6 +287,7 @@ void PairHertzMindlin::init_style()
   bonds = nullptr;    // found in setup(): pair pdem/pmb may create its storage after this init
   candidates.valid = false;
   overlap_warned = false;
+  fixed_step_warned = false;
   // Recording sphere contact forces is off unless a compute asks again in this run's init.
   want_sphere_force = false;
   pd_type.assign(atom->ntypes + 1, 0);
@@ -490,11 +491,14 @@ void PairHertzMindlin::compute(int eflag, int vflag)
     profile::Scope timer(profile::contact_candidates);
     refresh_candidates(update->setupflag != 0);
   }
-  profile::Scope timer(profile::contact_pairs);
-  // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
-  with_flags([&](auto damp, auto friction, auto rolling, auto pull_allowed) {
-    eval<damp(), friction(), rolling(), pull_allowed()>(ev && eflag_either, ev && vflag_either);
-  }, any_damping, any_friction, any_rolling, !limit_damping);
+  {
+    profile::Scope timer(profile::contact_pairs);
+    // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
+    with_flags([&](auto damp, auto friction, auto rolling, auto pull_allowed) {
+      eval<damp(), friction(), rolling(), pull_allowed()>(ev && eflag_either, ev && vflag_either);
+    }, any_damping, any_friction, any_rolling, !limit_damping);
+  }
+  if (!fixed_step_warned && (update->setupflag || update->ntimestep % check_every == 0)) check_fixed_time_step();
 }
 
 // PD points joined by an intact bond interact through the bond, not by contact (i local).
@@ -632,9 +636,39 @@ double PairHertzMindlin::contact_time_step(double steps)
       }
     }
   }
+  // Pairs not yet in the neighbor list: no atom that touches anything may move more than half the
+  // skin in one step, or two could pass from beyond the list's reach to deep overlap (or through
+  // each other) between two checks of the list.
+  if (neighbor->skin > 0.0)
+    for (int i = 0; i < atom->nlocal; i++) {
+      if (!touches_any(type[i])) continue;
+      const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+      if (speed > 0.0) local = std::min(local, 0.5 * neighbor->skin / speed);
+    }
   double dt = HUGE_VAL;
   MPI_Allreduce(&local, &dt, 1, MPI_DOUBLE, MPI_MIN, world);
   return dt;
+}
+
+// Under a fixed step (no fix pdem/adapt resolving contacts), whether the step resolves the
+// contacts of this moment: checked at set-up and every check_every steps until it warns once a run.
+void PairHertzMindlin::check_fixed_time_step()
+{
+  if (adaptive_step_limits(modify, "contact")) {
+    fixed_step_warned = true;    // nothing to watch in this run
+    return;
+  }
+  const double limit = contact_time_step(warn_below_steps);
+  if (!(update->dt > limit)) return;
+  fixed_step_warned = true;
+  if (comm->me == 0)
+    error->warning(FLERR, "pair pdem/hertz/mindlin: step {}: the time step {} is above the contact resolution limit "
+                          "{:.4g} ({:.0f} steps per contact half period, an approaching pair's first step in contact at "
+                          "most 1/{:.0f} of its peak overlap, no atom moving more than half the neighbor skin): contacts "
+                          "are overshot or missed, and the dashpot's restitution is off by about 0.15/N for N steps "
+                          "per half period (doc/theory.md 4.2). Use fix pdem/adapt with its contact criterion, or a "
+                          "timestep <= {:.4g}. Not repeated in this run",
+                   update->ntimestep, update->dt, limit, warn_below_steps, warn_below_steps, limit);
 }
 
 namespace {

@@ -35,7 +35,8 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
 
   // Largest step that resolves every contact (collective): touching pairs by `steps` steps per
   // half period pi sqrt(m*/K_n); approaching pairs so that the first step in contact overlaps at
-  // most D_max/steps (D_max: Hertz peak overlap at the closing speed). HUGE_VAL without contacts.
+  // most D_max/steps (D_max: Hertz peak overlap at the closing speed); and no atom that touches
+  // anything moving more than half the neighbor skin per step. HUGE_VAL without contacts.
   double contact_time_step(double steps);
 
   static constexpr const char *contacts_fix_id = "PDEM_CONTACTS";
@@ -74,6 +75,11 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   FixBonds *bonds = nullptr;    // pdem/pmb's families, to skip bonded PD-PD pairs
   static constexpr double extreme_overlap = 0.5;    // of the smaller radius: warn
   bool overlap_warned = false;
+  // A fixed step too large for the contacts is warned about once a run (check_fixed_time_step).
+  static constexpr double warn_below_steps = 10.0;
+  static constexpr int check_every = 100;
+  bool fixed_step_warned = false;
+  void check_fixed_time_step();
   bool want_sphere_force = false;
   std::vector<double> sphere_force;
   LAMMPS_NS::bigint sphere_force_step = -1;

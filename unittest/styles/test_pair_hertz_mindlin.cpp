@@ -749,6 +749,60 @@ run 0
 }
 
 // Every malformed argument gives a LAMMPS error that names what is wrong.
+// A fixed step that does not resolve the contacts is warned about once a run, naming the limit
+// (10 steps per contact half period; doc/theory.md 4.2): at t_c/4 it is, at t_c/200 or with fix
+// pdem/adapt resolving contacts it is not.
+TEST(PairHertzMindlin, FixedStepAboveTheContactLimitIsWarned)
+{
+  const double m = rho_steel * 4.0 / 3.0 * pi * 0.01 * 0.01 * 0.01;
+  const Hertz h{0.5 * m, 0.5 * 0.01, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), 1.0};
+  struct Case {
+    std::string setting;
+    bool warned;
+  };
+  for (const Case &c : {Case{fmt::format("timestep {}", h.time() / 4.0), true},
+                        Case{fmt::format("timestep {}", h.time() / 200.0), false},
+                        Case{fmt::format("timestep {}\nfix a all pdem/adapt 1 contact 10", h.time() / 4.0), false}}) {
+    const std::string log = scratch_path("coarse.log");
+    {
+      LammpsSession lmp;
+      lmp.run("log " + log + "\n" +
+              two_spheres(0.01, 1e-6, 1.0, fmt::format("pair_coeff 1 1 E {} nu {} restitution 0.5", E_steel, nu_steel)) +
+              c.setting + "\nrun 400\nlog none");
+    }
+    if (LammpsSession::world_rank() != 0) continue;
+    const std::string text = PDEM::test::read_file(log);
+    size_t n = 0;
+    for (size_t at = text.find("is above the contact resolution limit"); at != std::string::npos;
+         at = text.find("is above the contact resolution limit", at + 1))
+      n++;
+    EXPECT_EQ(n, c.warned ? 1u : 0u) << c.setting << "\n" << text;
+  }
+}
+
+// fix pdem/adapt's contact limit also covers pairs not yet in the neighbor list: no atom moves more
+// than half the skin per step. Two spheres 5 mm apart (50 skins) closing at 20 m/s under a ceiling
+// of 1e-4 s, with only the contact criterion on: before, the first step took them from outside the
+// list to far beyond Hertz's peak overlap (issue #29: 86% of the radius; here, without the skin
+// limit, 1.0e-3 m, 4.4 times Hertz's); now the peak is Hertz's within 1% (observed 0.2%).
+TEST(PairHertzMindlin, AdaptiveStepSeesPairsBeyondTheNeighborList)
+{
+  const double R = 0.01, v = 20.0, m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
+  const Hertz h{0.5 * m, 0.5 * R, E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), v};
+  LammpsSession lmp;
+  lmp.run(two_spheres(R, 0.005, v, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)) +
+          "neighbor 0.0001 bin\nfix a all pdem/adapt 1 contact 10 pd off displace off dtmax 1e-4\ntimestep 1e-4\nrun 0");
+  double peak = 0.0;
+  for (int step = 0; step < 2000; step++) {
+    lmp.run("run 1 pre no post no");
+    const auto x = lmp.gather("x", 3);
+    peak = std::max(peak, 2 * R - (x[3] - x[0]));
+    if (peak > 0.0 && x[3] - x[0] > 2 * R + 0.001) break;
+  }
+  if (lmp.rank() == 0) std::printf("peak overlap %.6e (Hertz %.6e)\n", peak, h.overlap());
+  EXPECT_NEAR(peak, h.overlap(), 0.01 * h.overlap());
+}
+
 TEST(PairHertzMindlin, BadInputGivesClearErrors)
 {
   const std::string scene = R"(
