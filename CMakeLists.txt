@@ -62,6 +62,7 @@ set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/contact/fix_pdem_contacts.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/pair_pdem_hertz_mindlin.cpp
   ${PROJECT_SOURCE_DIR}/src/contact/fix_pdem_wall.cpp
+  ${PROJECT_SOURCE_DIR}/src/contact/pair_pdem_short_range.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_adapt.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_damage.cpp
   ${PROJECT_SOURCE_DIR}/src/fix/fix_pdem_guard.cpp

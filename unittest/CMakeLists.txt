@@ -45,6 +45,7 @@ pdem_style_test(test_pair_pmb styles/test_pair_pmb.cpp NP 2)
 pdem_style_test(test_pair_hertz_mindlin styles/test_pair_hertz_mindlin.cpp NP 2)
 pdem_style_test(test_fix_adapt styles/test_fix_adapt.cpp NP 2)
 pdem_style_test(test_fix_wall styles/test_fix_wall.cpp NP 2)
+pdem_style_test(test_pair_short_range styles/test_pair_short_range.cpp NP 2)
 pdem_style_test(test_fix_damage styles/test_fix_damage.cpp NP 2)
 pdem_style_test(test_stability styles/test_stability.cpp NP 2)
 # 1 rank against 4 and 8 (oversubscribed on a 2-core machine): the impact scene before its first break.
@@ -87,6 +88,12 @@ add_test(NAME example_sphere_plate_np2
 # with the field output on, and one field view drawn from it.
 add_test(NAME example_normal_impact_np2
   COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.normal_impact -var pv no -var steps 1000 -var fields yes -var outdir $out -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' compare.py $out/log.lammps --png $out | tee $out/table && test $(grep -c 'PASS$' $out/table) -eq 4 && test -s $out/normal_impact_histories.png && '${PDEM_TOOLS_PYTHON}' '${PROJECT_SOURCE_DIR}/tools/pdem_damage_sections.py' $out/normal_impact_fields.h5 --steps 400 --field 'c_fld[1]' --axis z --at 0.006 --out $out && test -s $out/normal_impact_fields_c_fld_1_step_000000000400.png"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/normal-impact)
+# The same plate under the paper's PD-SRRFM baseline (a PD sphere, pair pdem/short/range; 600 steps,
+# past the first contact): it must touch, and as a conservative contact it cannot rebound faster
+# than the 1 m/s it came at (the paper's column has 3.3 m/s; examples/normal-impact/README.md).
+add_test(NAME example_normal_impact_srrfm_np2
+  COMMAND bash -c "out=$(mktemp -d) && '${PROJECT_SOURCE_DIR}/tools/pdem-lmp' -np 2 -in in.normal_impact_srrfm -var pv no -var steps 600 -log $out/log.lammps -screen none && '${PDEM_TOOLS_PYTHON}' -c \"import sys; sys.path.insert(0, '${PROJECT_SOURCE_DIR}/tools'); from pdem.cases import normal_impact_rows as r; rows = r('$out/log.lammps'); f = max(x[3] for x in rows); v = rows[-1][2]; print('max force', f, 'N, final v_z', v, 'm/s'); sys.exit(0 if f > 100.0 and 0.0 < v <= 1.0 else 1)\""
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples/normal-impact)
 # The paper's oblique impact (case 2, reduced: no partial volumes, dt 2e-8 s): compare.py must pass
 # all eight checked rows (normal force against Hertz, Coulomb bound, force reversal, tangential
@@ -138,7 +145,7 @@ add_test(NAME example_erosion_stream_np2
 # Malformed deck variables end the deck with its own error line and exit status 1.
 add_test(NAME example_erosion_stream_bad_args
   COMMAND ${PROJECT_SOURCE_DIR}/examples/erosion-stream/check_bad_args.sh)
-set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 example_oblique_impact_np2
+set_tests_properties(example_wave_bar_np2 example_sphere_plate_np2 example_normal_impact_np2 example_normal_impact_srrfm_np2 example_oblique_impact_np2
   example_laminated_plate_np2 example_laminated_plate_restart example_brittle_cylinder_np2
   example_brittle_cylinder_restart example_erosion_stream_np2
   PROPERTIES PROCESSORS 2 TIMEOUT 300

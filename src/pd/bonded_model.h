@@ -42,6 +42,9 @@ class BondedModel {
   virtual const char *style_name() const = 0;    // for messages: "pdem/pmb"
   virtual double horizon_length() const = 0;
   virtual bool is_pd_type(int type) const = 0;
+  // The micromodulus c of a bond between types i and j (force per unit stretch, length and volume
+  // squared, N/m^6), valid once the style has been initialised for a run.
+  virtual double micromodulus_of(int itype, int jtype) const = 0;
   // Every intact bond at the positions of the last force evaluation; nothing before the first run.
   virtual void for_each_intact_bond(const std::function<void(const BondView &)> &visit) const = 0;
   // The material's stable time step, min over the local points (collective). A model may cache it

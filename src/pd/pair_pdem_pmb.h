@@ -45,6 +45,7 @@ class PairPMB : public LAMMPS_NS::Pair, public BondedModel {
   void for_each_intact_bond(const std::function<void(const BondView &)> &visit) const override;
   double horizon_length() const override { return horizon; }
   bool is_pd_type(int type) const override { return setflag && setflag[type][type]; }
+  double micromodulus_of(int itype, int jtype) const override { return micromodulus[itype][jtype]; }
 
  private:
   // One intact bond as the force loop sees it; rebuilt when atoms migrate or are sorted.

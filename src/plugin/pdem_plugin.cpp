@@ -8,6 +8,7 @@
 #include "contact/fix_pdem_contacts.h"
 #include "contact/fix_pdem_wall.h"
 #include "contact/pair_pdem_hertz_mindlin.h"
+#include "contact/pair_pdem_short_range.h"
 #include "fix/fix_pdem_adapt.h"
 #include "fix/fix_pdem_damage.h"
 #include "fix/fix_pdem_guard.h"
@@ -46,6 +47,8 @@ const StyleEntry pdem_styles[] = {
      create<PDEM::PairHertzMindlin>, nullptr},
     {"fix", "PDEM/CONTACTS", "PDEM contact history (internal, created by pair pdem/hertz/mindlin)", nullptr,
      create<PDEM::FixContacts>},
+    {"pair", "pdem/short/range", "PDEM short-range repulsive force between PD points (the PD-SRRFM baseline)",
+     create<PDEM::PairShortRange>, nullptr},
     {"fix", "pdem/wall", "PDEM Hertz-Mindlin contact with rigid walls (planes, z cylinder)", nullptr,
      create<PDEM::FixWall>},
     {"fix", "pdem/adapt", "PDEM adaptive time step (PD stability, contact resolution, displacement)", nullptr,

@@ -40,7 +40,7 @@ TEST(Plugin, RegistersEveryStyle)
   const std::vector<std::pair<const char *, const char *>> styles = {
       {"pair", "pdem/pmb"},          {"pair", "pdem/hertz/mindlin"}, {"fix", "pdem/adapt"},
       {"fix", "pdem/output"},        {"fix", "pdem/damage"},         {"fix", "pdem/guard"},
-      {"fix", "pdem/wall"},
+      {"fix", "pdem/wall"},          {"pair", "pdem/short/range"},
       {"fix", "PDEM/BONDS"},         {"fix", "PDEM/CONTACTS"},       {"compute", "pdem/damage/atom"},
       {"compute", "pdem/fields/atom"}, {"compute", "pdem/fragments"}};
   for (const auto &[category, name] : styles)
