@@ -100,15 +100,18 @@ void PairHertzMindlin::allocate()
   }
 }
 
-/* pair_style pdem/hertz/mindlin [limit_damping] */
+/* pair_style pdem/hertz/mindlin [limit_damping] [partner_average] */
 void PairHertzMindlin::settings(int narg, char **arg)
 {
-  limit_damping = false;
+  limit_damping = partner_average = false;
   for (int iarg = 0; iarg < narg; iarg++) {
     if (strcmp(arg[iarg], "limit_damping") == 0)
       limit_damping = true;
+    else if (strcmp(arg[iarg], "partner_average") == 0)
+      partner_average = true;
     else
-      error->all(FLERR, "pair_style pdem/hertz/mindlin: unknown keyword '{}' (known: limit_damping)", arg[iarg]);
+      error->all(FLERR, "pair_style pdem/hertz/mindlin: unknown keyword '{}' (known: limit_damping partner_average)",
+                 arg[iarg]);
   }
 }
 
@@ -345,7 +348,8 @@ double PairHertzMindlin::init_one(int i, int j)
   return max_radius[i] + max_radius[j];
 }
 
-template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void PairHertzMindlin::eval(int eflag, int vflag)
+template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED, bool AVERAGE>
+void PairHertzMindlin::eval(int eflag, int vflag)
 {
   constexpr bool HISTORY = FRICTION || ROLLING;
   constexpr int roll_offset = FRICTION ? 3 : 0;
@@ -373,6 +377,18 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void PairHe
     candidates_of(ii, i, jlist, jnum);
     new_partner.clear();
     new_values.clear();
+    // partner_average: i's forces are divided by its number of touching partners N_i.
+    double share = 1.0;
+    if constexpr (AVERAGE) {
+      int touching = 0;
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+        const double reach = radius[i] + radius[j];
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) touching++;
+      }
+      if (touching > 1) share = 1.0 / touching;
+    }
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -402,25 +418,25 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void PairHe
           laws::hertz_mindlin_pair<DAMP, DAMP, FRICTION, PULL_ALLOWED>(cp, g, v[i], v[j], omega_i, omega_j, dt, history);
       const bool takes_torque = !pd_type[itype];
       for (int k = 0; k < 3; k++) {
-        f[i][k] += res.F_i[k];
-        if (takes_torque) torque[i][k] += res.T_i[k];
+        f[i][k] += share * res.F_i[k];
+        if (takes_torque) torque[i][k] += share * res.T_i[k];
       }
       if (record_sphere_force && !pd_type[jtype])
-        for (int k = 0; k < 3; k++) sphere_force[3 * i + k] += res.F_i[k];
+        for (int k = 0; k < 3; k++) sphere_force[3 * i + k] += share * res.F_i[k];
       if (ROLLING) {
         const double K_n = laws::hertz_normal_stiffness(cp, g.D);
         double M[3];
         laws::rolling_resistance_epsd(cp, rolling[itype][jtype], K_n, res.F_bound, g.n, omega_i, omega_j,
                                       dt, history + roll_offset, M);
         if (takes_torque)
-          for (int k = 0; k < 3; k++) torque[i][k] += M[k];
+          for (int k = 0; k < 3; k++) torque[i][k] += share * M[k];
       }
       if (HISTORY && !setup) {
         new_partner.push_back(tag[j]);
         new_values.insert(new_values.end(), history, history + nvalues);
       }
       if (eflag || vflag) {
-        // Each contact is evaluated from both sides: each side tallies half.
+        // Each contact is evaluated from both sides: each side tallies half (of the force it applies).
         if (eflag) {
           double w = laws::hertz_elastic_energy(cp, g.D);
           if (FRICTION) w += laws::mindlin_spring_energy(cp, g.D, history);
@@ -429,8 +445,9 @@ template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void PairHe
         }
         if (vflag) {
           const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-          const double vir[6] = {0.5 * d[0] * res.F_i[0], 0.5 * d[1] * res.F_i[1], 0.5 * d[2] * res.F_i[2],
-                                 0.5 * d[0] * res.F_i[1], 0.5 * d[0] * res.F_i[2], 0.5 * d[1] * res.F_i[2]};
+          const double h = 0.5 * share;
+          const double vir[6] = {h * d[0] * res.F_i[0], h * d[1] * res.F_i[1], h * d[2] * res.F_i[2],
+                                 h * d[0] * res.F_i[1], h * d[0] * res.F_i[2], h * d[1] * res.F_i[2]};
           if (vflag_global)
             for (int k = 0; k < 6; k++) virial[k] += vir[k];
           if (vflag_atom)
@@ -494,9 +511,9 @@ void PairHertzMindlin::compute(int eflag, int vflag)
   {
     profile::Scope timer(profile::contact_pairs);
     // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
-    with_flags([&](auto damp, auto friction, auto rolling, auto pull_allowed) {
-      eval<damp(), friction(), rolling(), pull_allowed()>(ev && eflag_either, ev && vflag_either);
-    }, any_damping, any_friction, any_rolling, !limit_damping);
+    with_flags([&](auto damp, auto friction, auto rolling, auto pull_allowed, auto average) {
+      eval<damp(), friction(), rolling(), pull_allowed(), average()>(ev && eflag_either, ev && vflag_either);
+    }, any_damping, any_friction, any_rolling, !limit_damping, partner_average);
   }
   if (!fixed_step_warned && (update->setupflag || update->ntimestep % check_every == 0)) check_fixed_time_step();
 }
@@ -672,24 +689,26 @@ void PairHertzMindlin::check_fixed_time_step()
 }
 
 namespace {
-// Version 1: the limit_damping flag, then per type E nu G and per type pair (I <= J) its setflag
-// and, if set, e psi psi_t mu rolling as given (NaN = not given).
-constexpr std::int32_t restart_layout = restart_layout_tag(2, 1);
+// Version 2: the limit_damping and partner_average flags, then per type E nu G and per type pair
+// (I <= J) its setflag and, if set, e psi psi_t mu rolling as given (NaN = not given). Version 1
+// had the first flag only.
+constexpr std::int32_t restart_layout = restart_layout_tag(2, 2);
 }    // namespace
 
 void PairHertzMindlin::write_restart_settings(FILE *fp)
 {
   write_restart_layout(fp, restart_layout);
-  int flag = limit_damping ? 1 : 0;
-  fwrite(&flag, sizeof(int), 1, fp);
+  const int flags[2] = {limit_damping ? 1 : 0, partner_average ? 1 : 0};
+  fwrite(flags, sizeof(int), 2, fp);
 }
 
 void PairHertzMindlin::read_restart_settings(FILE *fp)
 {
   read_restart_layout(lmp, fp, restart_layout, "pdem/hertz/mindlin");
-  int flag = 0;
-  read_on_rank0_and_share(lmp, fp, &flag, 1);
-  limit_damping = flag != 0;
+  int flags[2] = {0, 0};
+  read_on_rank0_and_share(lmp, fp, flags, 2);
+  limit_damping = flags[0] != 0;
+  partner_average = flags[1] != 0;
 }
 
 void PairHertzMindlin::write_restart(FILE *fp)

@@ -54,6 +54,9 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
 
  private:
   bool limit_damping = false;    // clamp the total normal force at >= 0
+  // The paper's form (Walayat et al. 2023, eqs. 14, 19, 24): an atom's contact force and torque are
+  // the sum over its touching partners divided by their number. Not momentum-conserving.
+  bool partner_average = false;
 
   // Per type (index 1..ntypes); NaN where not given.
   double *youngs = nullptr, *poisson = nullptr, *shear = nullptr;
@@ -110,7 +113,8 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   void add_broken_pairs();
   void candidates_of(int ii, int i, const int *&partners, int &count) const;
   // PULL_ALLOWED: the damped normal force may turn tensile at the end of a contact (limit_damping no).
-  template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED> void eval(int eflag, int vflag);
+  // AVERAGE: partner_average.
+  template <bool DAMP, bool FRICTION, bool ROLLING, bool PULL_ALLOWED, bool AVERAGE> void eval(int eflag, int vflag);
 };
 
 }    // namespace PDEM

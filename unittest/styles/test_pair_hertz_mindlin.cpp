@@ -94,12 +94,12 @@ TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
 }
 
 // A restart file whose pdem/hertz/mindlin record has another layout version stops read_restart
-// with an error naming the layouts. The tag: "PD", style 2, version 1 (src/common/global_restart.h).
+// with an error naming the layouts. The tag: "PD", style 2, version 2 (src/common/global_restart.h).
 TEST(PairHertzMindlin, RestartFileOfAnotherLayoutIsRefused)
 {
   const std::string err = PDEM::test::error_reading_another_layout(
-      two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)), std::int32_t{0x50440201});
-  EXPECT_NE(err.find("pair pdem/hertz/mindlin: the restart file holds this style's settings in layout 0x5044027e"),
+      two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {}", E_steel, nu_steel)), std::int32_t{0x50440202});
+  EXPECT_NE(err.find("pair pdem/hertz/mindlin: the restart file holds this style's settings in layout 0x5044027d"),
             std::string::npos)
       << err;
 }
@@ -803,6 +803,63 @@ TEST(PairHertzMindlin, AdaptiveStepSeesPairsBeyondTheNeighborList)
   EXPECT_NEAR(peak, h.overlap(), 0.01 * h.overlap());
 }
 
+namespace {
+// Three steel spheres on the x axis: B at 0 between A and C, overlapping A by D_AB and C by D_BC
+// (elastic, frictionless); `style` the pair_style line's arguments.
+std::string chain(double R, double D_AB, double D_BC, const std::string &style)
+{
+  return PDEM::test::contact_box("sphere", 0.1, 1) +
+         fmt::format("create_atoms 1 single {} 0 0 units box\ncreate_atoms 1 single 0 0 0 units box\n"
+                     "create_atoms 1 single {} 0 0 units box\nset group all diameter {}\nset group all density {}\n"
+                     "pair_style {}\npair_coeff 1 1 E {} nu {}\nfix nve all nve/sphere\nrun 0\n",
+                     -(2 * R - D_AB), 2 * R - D_BC, 2 * R, rho_steel, style, E_steel, nu_steel);
+}
+}    // namespace
+
+// partner_average (the paper's eqs. 14, 19, 24): an atom's contact force is the sum over its
+// partners divided by their number N_i. In a chain A-B-C, B (two partners) receives half of the sum
+// of its two Hertz forces and A and C their full force, so the forces no longer sum to zero: they
+// sum to (F_AB + F_CB)/2, the force of the two outer contacts on the outer spheres, halved. Checked
+// against Hertz's F = 4/3 E* sqrt(R*) D^(3/2) by hand (1e-12); the default sums to zero (1e-12 of
+// the forces), and with two spheres only (N = 1 each) both forms agree to the bit.
+TEST(PairHertzMindlin, PartnerAverageBreaksMomentumBalanceByTheImbalance)
+{
+  const double R = 0.01, E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), R_star = 0.5 * R;
+  const double D_AB = 2e-5, D_BC = 5e-6;
+  auto hertz = [&](double D) { return 4.0 / 3.0 * E_star * std::sqrt(R_star) * std::pow(D, 1.5); };
+  const double F_A = -hertz(D_AB), F_C = hertz(D_BC);    // x forces on A (pushed to -x) and C (+x)
+  const double F_B = 0.5 * (hertz(D_AB) - hertz(D_BC));  // half of B's two forces
+  std::vector<double> averaged, pairwise;
+  {
+    LammpsSession lmp;
+    lmp.run(chain(R, D_AB, D_BC, "pdem/hertz/mindlin partner_average"));
+    averaged = lmp.gather("f", 3);
+  }
+  {
+    LammpsSession lmp;
+    lmp.run(chain(R, D_AB, D_BC, "pdem/hertz/mindlin"));
+    pairwise = lmp.gather("f", 3);
+  }
+  const double scale = hertz(D_AB);
+  EXPECT_NEAR(averaged[0], F_A, 1e-12 * scale);
+  EXPECT_NEAR(averaged[3], F_B, 1e-12 * scale);
+  EXPECT_NEAR(averaged[6], F_C, 1e-12 * scale);
+  const double sum_averaged = averaged[0] + averaged[3] + averaged[6];
+  EXPECT_NEAR(sum_averaged, 0.5 * (F_A + F_C), 1e-12 * scale) << "the momentum imbalance per unit time";
+  EXPECT_GT(std::fabs(sum_averaged), 0.1 * scale) << "the check can fail";
+  EXPECT_NEAR(pairwise[0] + pairwise[3] + pairwise[6], 0.0, 1e-12 * scale) << "pairwise: momentum conserved";
+  // Two spheres: one partner each, the same forces.
+  std::vector<double> two_avg, two_pair;
+  for (const char *style : {"pdem/hertz/mindlin partner_average", "pdem/hertz/mindlin"}) {
+    LammpsSession lmp;
+    lmp.run(two_spheres(R, 1e-6, 1.0, fmt::format("pair_coeff 1 1 E {} nu {} restitution 0.5 friction 0.3", E_steel,
+                                                  nu_steel), style) +
+            fmt::format("set atom 1 vy 0.3\ntimestep {}\nrun 3000", 5e-8));
+    (std::string(style).find("average") != std::string::npos ? two_avg : two_pair) = lmp.gather("v", 3);
+  }
+  for (size_t k = 0; k < two_avg.size(); k++) EXPECT_EQ(two_avg[k], two_pair[k]) << "component " << k;
+}
+
 TEST(PairHertzMindlin, BadInputGivesClearErrors)
 {
   const std::string scene = R"(
@@ -816,7 +873,7 @@ comm_modify vel yes
 )";
   const std::string good = "E 206e9 nu 0.28";
   PDEM::test::expect_errors(scene, {
-      {"pair_style pdem/hertz/mindlin fast", "unknown keyword 'fast' (known: limit_damping)"},
+      {"pair_style pdem/hertz/mindlin fast", "unknown keyword 'fast' (known: limit_damping partner_average)"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E abc nu 0.3", "keyword E expects a number"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E -5 nu 0.3", "keyword E expects a positive number"},
       {"pair_style pdem/hertz/mindlin\npair_coeff 1 1 E 1e9 nu 0.7", "keyword nu expects a Poisson's ratio in (-1, 0.5)"},
