@@ -7,6 +7,7 @@
 #include "memory.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -110,16 +111,25 @@ int FixContacts::unpack_exchange(int i, double *buf)
   return m;
 }
 
+namespace {
+// Global record, version 1: the tag, the width (contacts per atom) and the values per contact.
+constexpr double restart_layout = restart_layout_tag(5, 1);
+}    // namespace
+
 void FixContacts::write_restart(FILE *fp)
 {
-  const double state[2] = {(double) width, (double) nvalues};
-  write_global(fp, state, 2);
+  const double state[3] = {restart_layout, (double) width, (double) nvalues};
+  write_global(fp, state, 3);
 }
 
 void FixContacts::restart(char *buf)
 {
   auto *list = reinterpret_cast<double *>(buf);
-  reallocate(std::max(width, static_cast<int>(list[0])), static_cast<int>(list[1]));
+  if (list[0] != restart_layout)
+    error->all(FLERR, "fix {}: the restart file holds the contact history in another layout ({:#x}, this plugin "
+                      "reads {:#x}): it was written by another version of PDEM; start the run from its deck",
+               style, static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(restart_layout));
+  reallocate(std::max(width, static_cast<int>(list[1])), static_cast<int>(list[2]));
 }
 
 int FixContacts::size_restart(int i) { return 2 + ncontact[i] * (1 + nvalues); }

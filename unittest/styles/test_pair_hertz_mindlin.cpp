@@ -93,6 +93,18 @@ TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
   EXPECT_NEAR(-got.v_out, got.v_in, 1e-4 * got.v_in);
 }
 
+// The contact history's storage (fix PDEM/CONTACTS) tags its global record too ("PD", 5, version 1,
+// as a double): a record of another layout is refused by name instead of read as widths.
+TEST(PairHertzMindlin, ContactHistoryOfAnotherLayoutIsRefused)
+{
+  const std::string err = PDEM::test::error_reading_another_layout(
+      two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {} friction 0.3", E_steel, nu_steel)),
+      static_cast<double>(0x50440501));
+  EXPECT_NE(err.find("fix PDEM/CONTACTS: the restart file holds the contact history in another layout"),
+            std::string::npos)
+      << err;
+}
+
 // A restart file whose pdem/hertz/mindlin record has another layout version stops read_restart
 // with an error naming the layouts. The tag: "PD", style 2, version 2 (src/common/global_restart.h).
 TEST(PairHertzMindlin, RestartFileOfAnotherLayoutIsRefused)
