@@ -116,6 +116,15 @@ CASES = [
      "pair_coeff * * pdem/hertz/mindlin E 22.35e9 nu 0.25\nregion top block 0 4 0 4 3.2 3.8\n"
      "fix d all deposit 1 1 10 12345 region top\nneighbor 0.0001 multi\nfix nve all nve\nrun 20\n",
      "PD type 1 has a contact radius of 0.5"),
+    # A step of 1e300 ended in "Non-numeric atom coords" (issue #29 item 10).
+    ("pmb: timestep 1e300", PD.replace("comm_modify", "boundary s s s\ncomm_modify") + PMB + "pair_coeff 2 2 E 22.35e9 rho 2200 s0 5e-4\nfix nve all nve\ntimestep 1e300\nrun 5\n",
+     "timestep 1e+300 is more than 1000 times the PD stability limit"),
+    ("contact: timestep 1e300", SPHERES + HM + "create_atoms 1 single 0.6 0.5 0.5 units box\nset type 1 diameter 0.01\n"
+     "set type 1 density 7800\nset atom 1 vx 1\nset atom 2 vx -1\nfix nve all nve/sphere\ntimestep 1e300\nrun 5\n",
+     "is more than 1000 times the contact resolution limit"),
+    ("adapt: dtmax 1e300 with nothing to limit it", PD.replace("comm_modify", "boundary s s s\ncomm_modify") + PMB + "pair_coeff 2 2 E 22.35e9 rho 2200 s0 5e-4\n"
+     "velocity all set 1 0 0 units box\nfix nve all nve\nfix a all pdem/adapt 1 pd off displace off dtmax 1e300\nrun 5\n",
+     "none of the criteria that are on limits the time step"),
     # fix pdem/wall
     ("wall: no wall style", SPHERES + HM + "fix w all pdem/wall\n", "expected 'fix ID group pdem/wall"),
     ("wall: no material", SPHERES + HM + "fix w all pdem/wall zplane 0 NULL\n", "needs the wall's E and nu"),

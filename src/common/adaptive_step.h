@@ -9,6 +9,11 @@
 
 namespace PDEM {
 
+// A fixed step this many times above a style's own limit cannot be meant (a typo such as 1e300, a
+// unit mix-up): the styles stop with an error naming the timestep instead of warning and letting
+// the first steps end in "Non-numeric atom coords".
+constexpr double absurd_step_factor = 1e3;
+
 inline bool adaptive_step_limits(LAMMPS_NS::Modify *modify, const char *criterion)
 {
   for (LAMMPS_NS::Fix *fix : modify->get_fix_by_style("^pdem/adapt$")) {

@@ -677,6 +677,11 @@ void PairHertzMindlin::check_fixed_time_step()
   }
   const double limit = contact_time_step(warn_below_steps);
   if (!(update->dt > limit)) return;
+  if (update->dt > absurd_step_factor * limit)
+    error->all(FLERR, "pair pdem/hertz/mindlin: step {}: the timestep {:.6g} is more than {:.0f} times the contact "
+                      "resolution limit {:.4g}: contacts would be passed through and the coordinates run away. Use fix "
+                      "pdem/adapt with its contact criterion, or a timestep <= {:.4g}",
+               update->ntimestep, update->dt, absurd_step_factor, limit, limit);
   fixed_step_warned = true;
   if (comm->me == 0)
     error->warning(FLERR, "pair pdem/hertz/mindlin: step {}: the time step {} is above the contact resolution limit "

@@ -9,6 +9,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "modify.h"
@@ -153,6 +154,32 @@ double FixAdaptiveTimeStep::displacement_limit() const
   return dt;
 }
 
+// Nothing limits the step (no bond, no contact within reach, nothing moving for the displacement
+// criterion, or those criteria off): the ceiling alone sets it. One that would carry an atom,
+// at its speed and acceleration, beyond the box's size in one step is an error naming the
+// ceiling (e.g. dtmax 1e300), not a run that ends in "Non-numeric atom coords". Collective.
+void FixAdaptiveTimeStep::check_unlimited_step(double dt) const
+{
+  double local = 0.0;
+  double **v = atom->v, **f = atom->f;
+  const int *mask = atom->mask, *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
+    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double accel = std::sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / m;
+    local = std::max(local, speed * dt + accel * dt * dt);
+  }
+  double reach = 0.0;
+  MPI_Allreduce(&local, &reach, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double size = std::max({domain->xprd, domain->yprd, domain->zprd});
+  if (!(reach <= size))
+    error->all(FLERR, "fix pdem/adapt: step {}: none of the criteria that are on limits the time step (no bond, no "
+                      "contact within reach, nothing moving, or the criterion off), and its ceiling {} {} would carry "
+                      "an atom {:.4g} in one step, beyond the box ({:.4g}): give a dtmax the scene allows",
+               update->ntimestep, dtmax_given ? "dtmax" : "(the deck's timestep)", dt, reach, size);
+}
+
 void FixAdaptiveTimeStep::adapt()
 {
   profile::Scope timer(profile::adapt);
@@ -171,6 +198,7 @@ void FixAdaptiveTimeStep::adapt()
 
   double dt = wanted;
   if (dt > dtmax) dt = dtmax, limit = DTMAX;
+  if (wanted == HUGE_VAL) check_unlimited_step(dt);
   if (dtmin > 0.0 && dt < dtmin) {
     // The scene asks for a smaller step than allowed: say so, do not hide it.
     if (comm->me == 0 && (dtmin_hits < 10 || dtmin_hits % 1000 == 0))

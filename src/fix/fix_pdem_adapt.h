@@ -56,6 +56,7 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
 
   void adapt();
   double displacement_limit() const;
+  void check_unlimited_step(double dt) const;
   double elapsed_time() const;
 };
 

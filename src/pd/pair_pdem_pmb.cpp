@@ -660,9 +660,14 @@ void PairPMB::for_each_intact_bond(const std::function<void(const BondView &)> &
 // its pd criterion keeps the step below the limit. Collective.
 void PairPMB::warn_if_step_unstable()
 {
-  if (warned_unstable_step || adaptive_step_limits(modify, "pd")) return;
+  if (adaptive_step_limits(modify, "pd")) return;
   const double limit = stable_time_step();
-  if (!(update->dt > limit)) return;
+  if (update->dt > absurd_step_factor * limit)
+    error->all(FLERR, "pair pdem/pmb: timestep {:.6g} is more than {:.0f} times the PD stability limit {:.6g}: the "
+                      "first steps would end in non-numeric coordinates. Use a timestep of at most {:.3g} (0.8 of the "
+                      "limit) or fix pdem/adapt",
+               update->dt, absurd_step_factor, limit, 0.8 * limit);
+  if (warned_unstable_step || !(update->dt > limit)) return;
   warned_unstable_step = true;
   if (comm->me == 0)
     error->warning(FLERR, "pair pdem/pmb: timestep {:.6g} is above the PD stability limit {:.6g} (Silling-Askari, "
