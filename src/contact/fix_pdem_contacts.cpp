@@ -26,6 +26,7 @@ FixContacts::~FixContacts()
   memory->destroy(ncontact);
   memory->destroy(partner);
   memory->destroy(values);
+  memory->destroy(last_force);
 }
 
 void FixContacts::reallocate(int new_width, int new_nvalues)
@@ -50,7 +51,20 @@ void FixContacts::reallocate(int new_width, int new_nvalues)
   memory->destroy(old_values);
   width = new_width;
   nvalues = new_nvalues;
-  maxexchange = 1 + width * (1 + nvalues);
+  maxexchange = 1 + width * (1 + nvalues) + last_force_values();
+}
+
+void FixContacts::keep_last_force(bool keep)
+{
+  if (keep == keeps_last_force()) return;
+  if (keep) {
+    memory->create(last_force, nmax_local, 7, "pdem/contacts:last_force");
+    for (int i = 0; i < nmax_local; i++) last_force[i][0] = -1.0;
+  } else {
+    memory->destroy(last_force);
+    last_force = nullptr;
+  }
+  maxexchange = 1 + width * (1 + nvalues) + last_force_values();
 }
 
 void FixContacts::set_values_per_contact(int n)
@@ -70,6 +84,10 @@ void FixContacts::post_run() { profile::report(lmp, world); }
 void FixContacts::grow_arrays(int nmax)
 {
   memory->grow(ncontact, nmax, "pdem/contacts:ncontact");
+  if (last_force) {
+    memory->grow(last_force, nmax, 7, "pdem/contacts:last_force");
+    for (int i = nmax_local; i < nmax; i++) last_force[i][0] = -1.0;
+  }
   nmax_local = nmax;
   if (width > 0) {
     memory->grow(partner, nmax, width, "pdem/contacts:partner");
@@ -79,13 +97,18 @@ void FixContacts::grow_arrays(int nmax)
 
 void FixContacts::copy_arrays(int i, int j, int)
 {
+  if (last_force) std::memcpy(last_force[j], last_force[i], 7 * sizeof(double));
   ncontact[j] = ncontact[i];
   if (ncontact[i] == 0) return;
   std::memcpy(partner[j], partner[i], ncontact[i] * sizeof(tagint));
   std::memcpy(values[j], values[i], ncontact[i] * nvalues * sizeof(double));
 }
 
-void FixContacts::set_arrays(int i) { ncontact[i] = 0; }
+void FixContacts::set_arrays(int i)
+{
+  ncontact[i] = 0;
+  if (last_force) last_force[i][0] = -1.0;
+}
 
 int FixContacts::pack_exchange(int i, double *buf)
 {
@@ -95,6 +118,8 @@ int FixContacts::pack_exchange(int i, double *buf)
     buf[m++] = ubuf(partner[i][k]).d;
     for (int v = 0; v < nvalues; v++) buf[m++] = values[i][k * nvalues + v];
   }
+  if (last_force)
+    for (int k = 0; k < 7; k++) buf[m++] = last_force[i][k];
   return m;
 }
 
@@ -108,18 +133,21 @@ int FixContacts::unpack_exchange(int i, double *buf)
     partner[i][k] = (tagint) ubuf(buf[m++]).i;
     for (int v = 0; v < nvalues; v++) values[i][k * nvalues + v] = buf[m++];
   }
+  if (last_force)
+    for (int k = 0; k < 7; k++) last_force[i][k] = buf[m++];
   return m;
 }
 
 namespace {
-// Global record, version 1: the tag, the width (contacts per atom) and the values per contact.
-constexpr double restart_layout = restart_layout_tag(5, 1);
+// Global record, version 2: the tag, the width (contacts per atom), the values per contact, and
+// whether each atom's record ends with the pair's last force (7 values).
+constexpr double restart_layout = restart_layout_tag(5, 2);
 }    // namespace
 
 void FixContacts::write_restart(FILE *fp)
 {
-  const double state[3] = {restart_layout, (double) width, (double) nvalues};
-  write_global(fp, state, 3);
+  const double state[4] = {restart_layout, (double) width, (double) nvalues, keeps_last_force() ? 1.0 : 0.0};
+  write_global(fp, state, 4);
 }
 
 void FixContacts::restart(char *buf)
@@ -130,14 +158,17 @@ void FixContacts::restart(char *buf)
                       "reads {:#x}): it was written by another version of PDEM; start the run from its deck",
                style, static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(restart_layout));
   reallocate(std::max(width, static_cast<int>(list[1])), static_cast<int>(list[2]));
+  keep_last_force(list[3] != 0.0);
+  read_from_restart = true;
 }
 
-int FixContacts::size_restart(int i) { return 2 + ncontact[i] * (1 + nvalues); }
-int FixContacts::maxsize_restart() { return 2 + width * (1 + nvalues); }
+int FixContacts::size_restart(int i) { return 2 + ncontact[i] * (1 + nvalues) + last_force_values(); }
+int FixContacts::maxsize_restart() { return 2 + width * (1 + nvalues) + last_force_values(); }
 
 double FixContacts::memory_usage()
 {
-  return (double) nmax_local * (sizeof(int) + width * (sizeof(tagint) + nvalues * sizeof(double)));
+  return (double) nmax_local *
+      (sizeof(int) + width * (sizeof(tagint) + nvalues * sizeof(double)) + last_force_values() * sizeof(double));
 }
 
 }    // namespace PDEM

@@ -45,6 +45,27 @@ class FixContacts : public FixPerAtomRecords {
   int maxsize_restart() override;
   double memory_usage() override;
 
+  // The pair style's force and torque on each atom at its last force evaluation, when it keeps them
+  // (damped contacts): the set-up after read_restart uses them in place of a force recomputed with
+  // full-step velocities, so that the continued run repeats the straight one. Per atom: the step
+  // the values belong to (as a double), then F (3) and T (3).
+  void keep_last_force(bool keep);
+  bool keeps_last_force() const { return last_force != nullptr; }
+  void add_last_force(int i, LAMMPS_NS::bigint step, const double F[3], const double T[3])
+  {
+    double *r = last_force[i];
+    if (r[0] != static_cast<double>(step)) {
+      r[0] = static_cast<double>(step);
+      for (int k = 1; k < 7; k++) r[k] = 0.0;
+    }
+    for (int k = 0; k < 3; k++) r[1 + k] += F[k], r[4 + k] += T[k];
+  }
+  const double *last_force_of(int i, LAMMPS_NS::bigint step) const
+  {
+    return last_force && last_force[i][0] == static_cast<double>(step) ? last_force[i] + 1 : nullptr;
+  }
+  bool read_from_restart = false;    // set when a restart file filled the records; the pair clears it
+
   int *ncontact = nullptr;
   LAMMPS_NS::tagint **partner = nullptr;
   double **values = nullptr;    // ncontact[i] * nvalues doubles per atom
@@ -52,6 +73,8 @@ class FixContacts : public FixPerAtomRecords {
 
  private:
   int nvalues = 0, nmax_local = 0;
+  double **last_force = nullptr;    // nmax x 7, or nullptr
+  int last_force_values() const { return last_force ? 7 : 0; }
   void reallocate(int new_width, int new_nvalues);
 };
 

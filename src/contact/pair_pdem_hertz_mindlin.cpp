@@ -281,11 +281,14 @@ void PairHertzMindlin::init_style()
 
   history_size = (any_friction ? 3 : 0) + (any_rolling ? 3 : 0);
   contacts = dynamic_cast<FixContacts *>(modify->get_fix_by_id(contacts_fix_id));
-  if (history_size > 0) {
+  // Damped contacts keep each atom's last contact force too: the dashpot saw half-step velocities,
+  // which a restart file does not hold (FixContacts::keep_last_force).
+  if (history_size > 0 || any_damping) {
     if (!contacts)
       contacts = dynamic_cast<FixContacts *>(modify->add_fix(std::string(contacts_fix_id) + " all PDEM/CONTACTS"));
     if (!contacts) error->all(FLERR, "Pair style pdem/hertz/mindlin could not create its history fix");
     contacts->set_values_per_contact(history_size);
+    contacts->keep_last_force(any_damping);
   }
   bonds = nullptr;    // found in setup(): pair pdem/pmb may create its storage after this init
   candidates.valid = false;
@@ -377,6 +380,9 @@ void PairHertzMindlin::eval(int eflag, int vflag)
     candidates_of(ii, i, jlist, jnum);
     new_partner.clear();
     new_values.clear();
+    // This pair's force and torque on i, in the order they are added to f and torque (DAMP: kept).
+    double F_sum[3] = {0.0, 0.0, 0.0}, T_sum[3] = {0.0, 0.0, 0.0};
+    bool touched = false;
     // partner_average: i's forces are divided by its number of touching partners N_i.
     double share = 1.0;
     if constexpr (AVERAGE) {
@@ -421,6 +427,13 @@ void PairHertzMindlin::eval(int eflag, int vflag)
         f[i][k] += share * res.F_i[k];
         if (takes_torque) torque[i][k] += share * res.T_i[k];
       }
+      if constexpr (DAMP) {
+        touched = true;
+        for (int k = 0; k < 3; k++) {
+          F_sum[k] += share * res.F_i[k];
+          if (takes_torque) T_sum[k] += share * res.T_i[k];
+        }
+      }
       if (record_sphere_force && !pd_type[jtype])
         for (int k = 0; k < 3; k++) sphere_force[3 * i + k] += share * res.F_i[k];
       if (ROLLING) {
@@ -430,6 +443,8 @@ void PairHertzMindlin::eval(int eflag, int vflag)
                                       dt, history + roll_offset, M);
         if (takes_torque)
           for (int k = 0; k < 3; k++) torque[i][k] += share * M[k];
+        if (DAMP && takes_torque)
+          for (int k = 0; k < 3; k++) T_sum[k] += share * M[k];
       }
       if (HISTORY && !setup) {
         new_partner.push_back(tag[j]);
@@ -455,6 +470,8 @@ void PairHertzMindlin::eval(int eflag, int vflag)
         }
       }
     }
+
+    if (DAMP && touched && !setup) contacts->add_last_force(i, update->ntimestep, F_sum, T_sum);
 
     // Replace i's records by the contacts it has now: ended contacts drop out.
     if (HISTORY && !setup) {
@@ -508,12 +525,29 @@ void PairHertzMindlin::compute(int eflag, int vflag)
     profile::Scope timer(profile::contact_candidates);
     refresh_candidates(update->setupflag != 0);
   }
+  // The set-up after read_restart: the step's forces were computed with half-step velocities,
+  // which the file does not hold; evaluate (for energy and virial) and then put back the force and
+  // torque the straight run had, so that its next step repeats it.
+  const bool restore = update->setupflag && contacts && contacts->read_from_restart && contacts->keeps_last_force();
+  std::vector<double> before;
+  if (restore) {
+    before.resize(6 * static_cast<size_t>(atom->nlocal));
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int k = 0; k < 3; k++) before[6 * i + k] = atom->f[i][k], before[6 * i + 3 + k] = atom->torque[i][k];
+  }
   {
     profile::Scope timer(profile::contact_pairs);
     // One compiled loop per combination of effects: an effect a deck does not ask for is not in it.
     with_flags([&](auto damp, auto friction, auto rolling, auto pull_allowed, auto average) {
       eval<damp(), friction(), rolling(), pull_allowed(), average()>(ev && eflag_either, ev && vflag_either);
     }, any_damping, any_friction, any_rolling, !limit_damping, partner_average);
+  }
+  if (restore) {
+    for (int i = 0; i < atom->nlocal; i++)
+      if (const double *last = contacts->last_force_of(i, update->ntimestep))
+        for (int k = 0; k < 3; k++)
+          atom->f[i][k] = before[6 * i + k] + last[k], atom->torque[i][k] = before[6 * i + 3 + k] + last[3 + k];
+    contacts->read_from_restart = false;
   }
   if (!fixed_step_warned && (update->setupflag || update->ntimestep % check_every == 0)) check_fixed_time_step();
 }

@@ -93,13 +93,13 @@ TEST(PairHertzMindlin, ElasticImpactMatchesHertz)
   EXPECT_NEAR(-got.v_out, got.v_in, 1e-4 * got.v_in);
 }
 
-// The contact history's storage (fix PDEM/CONTACTS) tags its global record too ("PD", 5, version 1,
+// The contact history's storage (fix PDEM/CONTACTS) tags its global record too ("PD", 5, version 2,
 // as a double): a record of another layout is refused by name instead of read as widths.
 TEST(PairHertzMindlin, ContactHistoryOfAnotherLayoutIsRefused)
 {
   const std::string err = PDEM::test::error_reading_another_layout(
       two_spheres(1e-3, 1e-4, 1.0, fmt::format("pair_coeff 1 1 E {} nu {} friction 0.3", E_steel, nu_steel)),
-      static_cast<double>(0x50440501));
+      static_cast<double>(0x50440502));
   EXPECT_NE(err.find("fix PDEM/CONTACTS: the restart file holds the contact history in another layout"),
             std::string::npos)
       << err;
@@ -604,6 +604,45 @@ TEST(PairHertzMindlin, RestartMidContactContinuesTheRun)
 // the bound, 1e-9 in metres, m/s and rad/s alike, is far above that and far below what a lost
 // state does (without the springs: > 1e-7, below). Damage is a sum of the same bond volumes in
 // the same order per point: equal up to round-off of its last bits (1e-12).
+// A run split by write_restart and read_restart in another LAMMPS instance repeats the straight
+// run bit for bit on one rank, with damping, friction, rolling and an adaptive step. The step's
+// force came from the dashpot at half-step velocities, which the file does not hold; the set-up of
+// the continued run puts back the contact force the straight run had (fix PDEM/CONTACTS keeps it)
+// instead of recomputing it at full-step velocities (issue #29: 1e-5 of the force at the split,
+// 2e-9 m later). A 'run 0' before continuing recomputes it so, and the runs differ (the check can
+// fail). On two ranks the sums of a restarted run could come in another order: 1e-12 m allowed
+// there (observed: bitwise too).
+TEST(PairHertzMindlin, RestartFileContinuesADampedContactBitForBit)
+{
+  const std::string files = scratch_path("damped.*.restart");
+  std::string file = files;
+  file.replace(file.find('*'), 1, "3000");
+  const std::string adapt = "fix a all pdem/adapt 1 contact 20 dtmax 2e-6\n";
+  std::vector<double> straight, x0;
+  {
+    // One run of 4,500 steps (a second run command would itself recompute the force at its set-up);
+    // the file written at step 3,000 is all the continuation has.
+    LammpsSession lmp;
+    lmp.run(sphere_cloud(all_effects) + adapt + "run 0");
+    x0 = lmp.gather("x", 3);
+    lmp.run("restart 3000 " + files + "\nrun 4500");
+    straight = keyed_state(lmp, x0);
+  }
+  auto continued = [&](const std::string &before) {
+    LammpsSession lmp;
+    lmp.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\n" + adapt + before + "run 1500");
+    return keyed_state(lmp, x0);
+  };
+  const double split = largest_difference(straight, continued(""));
+  const double with_run0 = largest_difference(straight, continued("run 0\n"));
+  if (LammpsSession::world_rank() == 0)
+    std::printf("restart of a damped contact: %.3e (straight vs continued), %.3e with a run 0 between\n", split,
+                with_run0);
+  if (LammpsSession::world_size() == 1) EXPECT_EQ(split, 0.0);
+  EXPECT_LE(split, 1e-12);
+  EXPECT_GT(with_run0, 1e-13) << "a force recomputed at full-step velocities changed nothing: no check";
+}
+
 TEST(PairHertzMindlin, HybridImpactSplitByRestartContinuesTheRun)
 {
   const std::string files = scratch_path("hybrid.*.restart");
