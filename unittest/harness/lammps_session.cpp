@@ -180,6 +180,33 @@ fix nve all nve/sphere
                      -(R + 0.5 * gap), R + 0.5 * gap, 2 * R, 0.5 * v, -0.5 * v, pair_lines);
 }
 
+std::string ball_over_bed(double R, double z0, double vx, double vz, const std::string &pair_lines,
+                          const std::string &extra, const std::string &preamble)
+{
+  const double Rb = 100.0;
+  return fmt::format(R"({7}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -101 101 -101 101 -201 1 units box
+create_box 2 box
+create_atoms 2 single 0 0 {0} units box
+create_atoms 1 single 0 0 {1} units box
+set type 2 diameter {2}
+set type 1 diameter {3}
+set group all density 7833
+velocity all set 0 0 0 units box
+set atom 2 vx {4} vz {5}
+group ball type 1
+{6}
+{8}
+fix nve ball nve/sphere
+)",
+                     -Rb, z0, 2 * Rb, 2 * R, vx, vz, pair_lines, preamble, extra);
+}
+
 std::string pd_deck_header(const std::string &atom_style, const std::string &neighbor_mode)
 {
   std::string text = "\nunits si\natom_style " + atom_style + "\natom_modify map array\nboundary s s s\n";

@@ -108,6 +108,13 @@ std::string contact_box(const std::string &atom_style, double half_width, int nt
 std::string two_sphere_scene(double R, double gap, double v, const std::string &pair_lines,
                              const std::string &preamble = "");
 
+// A steel ball (density 7833) of radius R, type 1, over a bed: a steel sphere of radius 100 m,
+// type 2, effectively flat and not integrated, its top at z = 0. The ball's centre is at height
+// z0, its velocity (vx, 0, vz); then `pair_lines`, `extra` and fix nve/sphere on the ball (group
+// ball). `preamble` goes first.
+std::string ball_over_bed(double R, double z0, double vx, double vz, const std::string &pair_lines,
+                          const std::string &extra = "", const std::string &preamble = "");
+
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);
 

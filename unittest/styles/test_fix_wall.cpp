@@ -212,30 +212,11 @@ TEST(FixWall, AgreesWithThePairStylesFlatBed)
     with_fix = state(lmp, 1);
   }
   {
-    const double Rb = 100.0;
     LammpsSession lmp;
-    lmp.run(fmt::format(R"(units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -101 101 -101 101 -201 1 units box
-create_box 1 box
-create_atoms 1 single 0 0 {0} units box
-create_atoms 1 single 0 0 {1} units box
-set atom 1 diameter {2}
-set atom 2 diameter {3}
-set group all density {4}
-velocity all set 0 0 0 units box
-set atom 2 vx {5} vz {6}
-group ball id 2
-pair_style pdem/hertz/mindlin
-pair_coeff 1 1 E {7} nu {8} {9}
-fix nve ball nve/sphere
-timestep {10}
-run 3000
-)",
-                        -Rb, R + 2.5 * vn * dt, 2 * Rb, 2 * R, rho_steel, vt, -vn, E_steel, nu_steel, coeff, dt));
+    lmp.run(PDEM::test::ball_over_bed(R, R + 2.5 * vn * dt, vt, -vn,
+                                      fmt::format("pair_style pdem/hertz/mindlin\npair_coeff * * E {} nu {} {}", E_steel,
+                                                  nu_steel, coeff)) +
+            fmt::format("timestep {}\nrun 3000", dt));
     with_bed = state(lmp, 2);
   }
   if (LammpsSession::world_rank() == 0)

@@ -237,42 +237,13 @@ TEST(PairHertzMindlin, RestitutionIsTheRequestedOne)
 
 namespace {
 
-// A steel ball of radius R over a bed (a steel sphere of radius 100 m, effectively flat, not
-// integrated), its lowest point at height z0 - R over the bed's top, moving at (vx, 0, vz).
-std::string ball_over_bed(double R, double z0, double vx, double vz, const std::string &pair_lines,
-                          const std::string &extra = "", const std::string &preamble = "")
-{
-  const double Rb = 100.0;
-  return fmt::format(R"({7}
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -101 101 -101 101 -201 1 units box
-create_box 2 box
-create_atoms 2 single 0 0 {0} units box
-create_atoms 1 single 0 0 {1} units box
-set type 2 diameter {2}
-set type 1 diameter {3}
-set group all density {4}
-velocity all set 0 0 0 units box
-set atom 2 vx {5} vz {8}
-group ball type 1
-{6}
-{9}
-fix nve ball nve/sphere
-)",
-                     -Rb, z0, 2 * Rb, 2 * R, rho_steel, vx, pair_lines, preamble, vz, extra);
-}
-
 // The ball resting at its static overlap on the bed under gravity, launched at v0 along x.
 std::string sphere_on_bed(double R, double v0, const std::string &coeff, const std::string &preamble = "")
 {
   const double m = rho_steel * 4.0 / 3.0 * pi * R * R * R;
   const double E_star = E_steel / (2.0 * (1.0 - nu_steel * nu_steel)), R_star = R * 100.0 / (R + 100.0);
   const double D_eq = std::pow(m * 9.81 / (4.0 / 3.0 * E_star * std::sqrt(R_star)), 2.0 / 3.0);
-  return ball_over_bed(R, R - D_eq, v0, 0.0, "pair_style pdem/hertz/mindlin\n" + coeff,
+  return PDEM::test::ball_over_bed(R, R - D_eq, v0, 0.0, "pair_style pdem/hertz/mindlin\n" + coeff,
                        "fix grav ball gravity 9.81 vector 0 0 -1", preamble);
 }
 
@@ -321,7 +292,7 @@ TEST(PairHertzMindlin, GrossSlidingImpactGivesTheRigidBodyImpulseRatio)
       for (double times : {1.5, 10.0}) {
         const double vt = times * 3.5 * mu * (1.0 + e) * vn;
         LammpsSession lmp;
-        lmp.run(ball_over_bed(R, R + 2.5 * vn * dt, vt, -vn,
+        lmp.run(PDEM::test::ball_over_bed(R, R + 2.5 * vn * dt, vt, -vn,
                               fmt::format("pair_style {}\npair_coeff * * E {} nu {} restitution {} friction {}", style,
                                           E_steel, nu_steel, e, mu)));
         lmp.run(fmt::format("timestep {}\nrun {}", dt, 4000));
