@@ -51,7 +51,6 @@ target_compile_options(pdem_rows PRIVATE -Wall -Wextra -Wno-unused-parameter
 
 set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/bonded_model.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_families.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_list.cpp

@@ -1,10 +1,9 @@
 #include "analysis/compute_pdem_fields_atom.h"
 
-#include "contact/pair_pdem_hertz_mindlin.h"
+#include "contact/contact_model.h"
 #include "laws/continuum.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/bonded_model.h"
-#include "pd/fix_pdem_bonds.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -97,7 +96,7 @@ void ComputeFieldsAtom::init()
     error->all(FLERR, "compute pdem/fields/atom: F, strain and valid need an orthogonal box when it is periodic");
   contact_pair = nullptr;
   if (want_contact) {
-    contact_pair = dynamic_cast<PairHertzMindlin *>(force->pair_match("^pdem/hertz/mindlin", 0, 0));
+    contact_pair = ContactModel::of(lmp);
     if (!contact_pair)
       error->all(FLERR, "compute pdem/fields/atom: value 'contact' needs pair style pdem/hertz/mindlin (in pair "
                         "hybrid/overlay with pdem/pmb)");

@@ -12,7 +12,7 @@
 namespace PDEM {
 
 class BondedModel;
-class PairHertzMindlin;
+class ContactModel;
 
 class ComputeFieldsAtom : public LAMMPS_NS::Compute {
  public:
@@ -32,7 +32,7 @@ class ComputeFieldsAtom : public LAMMPS_NS::Compute {
   int ncols = 0;
   bool want_moments = false, want_stress = false, want_contact = false;
   BondedModel *model = nullptr;
-  PairHertzMindlin *contact_pair = nullptr;
+  ContactModel *contact_pair = nullptr;
   int nmax = 0;
   double **columns = nullptr;    // nmax x ncols (vector_atom aliases column 0 when ncols == 1)
   double *single = nullptr;

@@ -2,7 +2,6 @@
 
 #include "common/dispatch.h"
 #include "common/parse.h"
-#include "contact/pair_pdem_hertz_mindlin.h"
 #include "laws/hertz_mindlin.h"
 #include "pd/bonded_model.h"
 
@@ -125,7 +124,7 @@ void FixWall::init()
                       "or 'atom_style hybrid sphere peri'");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix pdem/wall does not support run_style respa: use run_style verlet");
-  auto *pair = dynamic_cast<PairHertzMindlin *>(force->pair_match("^pdem/hertz/mindlin", 0, 0));
+  const ContactModel *pair = ContactModel::of(lmp);
   if (!pair)
     error->all(FLERR, "fix pdem/wall takes the material of the atoms' types (E, nu) from pair style "
                       "pdem/hertz/mindlin: define it, with 'pair_coeff I I E ... nu ...' for each type that meets the wall");

@@ -6,15 +6,15 @@
 
 #include "fix.h"
 
+#include "contact/contact_model.h"
+
 #include "laws/wall_geometry.h"
 
 #include <vector>
 
 namespace PDEM {
 
-class PairHertzMindlin;
-
-class FixWall : public LAMMPS_NS::Fix {
+class FixWall : public LAMMPS_NS::Fix, public ContactStepLimit {
  public:
   FixWall(LAMMPS_NS::LAMMPS *, int, char **);
   ~FixWall() override;
@@ -25,7 +25,7 @@ class FixWall : public LAMMPS_NS::Fix {
   double compute_vector(int) override;
 
   // Largest step that resolves every contact with the walls (collective; laws::contact_step_limit).
-  double contact_time_step(double steps);
+  double contact_time_step(double steps) override;
 
   // Contact history per atom and wall: it migrates with the atom and goes into restart files.
   void grow_arrays(int) override;

@@ -9,7 +9,6 @@
 #include "laws/hertz_mindlin.h"
 #include "pd/fix_pdem_bonds.h"
 #include "pd/bonded_model.h"
-#include "pd/fix_pdem_bonds.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -50,9 +49,10 @@ PairHertzMindlin::PairHertzMindlin(LAMMPS *lmp) : Pair(lmp)
   restartinfo = 1;
   finitecutflag = 1;
   no_virial_fdotr_compute = 1;    // forces go to local atoms only (each side of a contact computes its own)
+  register_model(lmp);    // a second instance is refused in init_style()
 }
 
-PairHertzMindlin::~PairHertzMindlin()
+PairHertzMindlin::~PairHertzMindlin() noexcept(false)
 {
   if (allocated) {
     memory->destroy(setflag);

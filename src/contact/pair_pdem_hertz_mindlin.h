@@ -7,6 +7,8 @@
 
 #include "pair.h"
 
+#include "contact/contact_model.h"
+
 #include <map>
 #include <vector>
 
@@ -15,10 +17,10 @@ namespace PDEM {
 class FixContacts;
 class FixBonds;
 
-class PairHertzMindlin : public LAMMPS_NS::Pair {
+class PairHertzMindlin : public LAMMPS_NS::Pair, public ContactModel {
  public:
   explicit PairHertzMindlin(LAMMPS_NS::LAMMPS *);
-  ~PairHertzMindlin() override;
+  ~PairHertzMindlin() noexcept(false) override;
 
   void compute(int, int) override;
   void settings(int, char **) override;
@@ -37,20 +39,16 @@ class PairHertzMindlin : public LAMMPS_NS::Pair {
   // half period pi sqrt(m*/K_n); approaching pairs so that the first step in contact overlaps at
   // most D_max/steps (D_max: Hertz peak overlap at the closing speed); and no atom that touches
   // anything moving more than half the neighbor skin per step. HUGE_VAL without contacts.
-  double contact_time_step(double steps);
+  double contact_time_step(double steps) override;
 
   static constexpr const char *contacts_fix_id = "PDEM_CONTACTS";
 
-  // The material a pair_coeff line gave a type (G from E and nu unless given); false if none.
-  // Walls (fix pdem/wall) meet the type's atoms with it.
-  bool type_material(int type, double &E, double &nu, double &G) const;
+  // ContactModel: walls (fix pdem/wall) meet a type's atoms with its material.
+  bool type_material(int type, double &E, double &nu, double &G) const override;
 
-  // Force each local atom receives from DEM spheres (partners of a type without pdem/pmb
-  // coefficients), 3 values per local atom. Recorded only while asked for: a compute asks in its
-  // init(), for that run; the values belong to step sphere_contact_force_step().
-  void request_sphere_contact_force() { want_sphere_force = true; }
-  const std::vector<double> &sphere_contact_force() const { return sphere_force; }
-  LAMMPS_NS::bigint sphere_contact_force_step() const { return sphere_force_step; }
+  void request_sphere_contact_force() override { want_sphere_force = true; }
+  const std::vector<double> &sphere_contact_force() const override { return sphere_force; }
+  LAMMPS_NS::bigint sphere_contact_force_step() const override { return sphere_force_step; }
 
  private:
   bool limit_damping = false;    // clamp the total normal force at >= 0

@@ -3,8 +3,7 @@
 
 #include "common/global_restart.h"
 #include "common/parse.h"
-#include "contact/fix_pdem_wall.h"
-#include "contact/pair_pdem_hertz_mindlin.h"
+#include "contact/contact_model.h"
 #include "pd/bonded_model.h"
 
 #include "atom.h"
@@ -85,10 +84,10 @@ void FixAdaptiveTimeStep::init()
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix pdem/adapt does not support run_style respa");
   pd_model = BondedModel::of(lmp);
-  contact = dynamic_cast<PairHertzMindlin *>(force->pair_match("^pdem/hertz/mindlin", 0));
-  walls.clear();
+  contact_laws.clear();
+  if (ContactModel *pair = ContactModel::of(lmp)) contact_laws.push_back(pair);
   for (Fix *fix : modify->get_fix_list())
-    if (auto *wall = dynamic_cast<FixWall *>(fix)) walls.push_back(wall);
+    if (auto *law = dynamic_cast<ContactStepLimit *>(fix)) contact_laws.push_back(law);
   // The deck's timestep is the ceiling unless given. Taken once: at a later run's start update->dt
   // is this fix's own last step, not the deck's.
   if (dtmax == 0.0) dtmax = update->dt;
@@ -190,9 +189,8 @@ void FixAdaptiveTimeStep::adapt()
     if (dt < wanted) wanted = dt, limit = which;
   };
   if (pd_safety > 0.0 && pd_model) consider(pd_safety * pd_model->stable_time_step(), PD);
-  if (contact_steps > 0.0 && contact) consider(contact->contact_time_step(contact_steps), CONTACT);
   if (contact_steps > 0.0)
-    for (FixWall *wall : walls) consider(wall->contact_time_step(contact_steps), CONTACT);
+    for (ContactStepLimit *law : contact_laws) consider(law->contact_time_step(contact_steps), CONTACT);
   if (max_move > 0.0) consider(displacement_limit(), DISPLACEMENT);
   last_wanted = wanted;
 

@@ -11,8 +11,7 @@
 namespace PDEM {
 
 class BondedModel;
-class PairHertzMindlin;
-class FixWall;
+class ContactStepLimit;
 
 class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
  public:
@@ -51,8 +50,8 @@ class FixAdaptiveTimeStep : public LAMMPS_NS::Fix {
   LAMMPS_NS::bigint dtmin_hits = 0;
 
   BondedModel *pd_model = nullptr;
-  PairHertzMindlin *contact = nullptr;
-  std::vector<FixWall *> walls;    // fix pdem/wall: their contacts are resolved like the pair's
+  // The contact laws whose contacts the step resolves: the contact pair style, fix pdem/wall.
+  std::vector<ContactStepLimit *> contact_laws;
 
   void adapt();
   double displacement_limit() const;

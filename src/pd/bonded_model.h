@@ -5,6 +5,7 @@
 #ifndef PDEM_PD_BONDED_MODEL_H
 #define PDEM_PD_BONDED_MODEL_H
 
+#include "common/instance_registry.h"
 #include "lmptype.h"
 
 #include <functional>
@@ -17,7 +18,7 @@ namespace PDEM {
 
 class FixBonds;
 
-class BondedModel {
+class BondedModel : public RegisteredPerInstance<BondedModel> {
  public:
   // One intact bond as consumers see it: i local, j local or ghost. A bond between two local points
   // is visited once and stands for both ends (acts_on_j); a bond to a ghost is visited from its
@@ -32,12 +33,10 @@ class BondedModel {
     double force_per_length;    // force on i per unit of (x_j - x_i), N/m
   };
 
-  // The model of this LAMMPS instance, or nullptr when the pair style (alone or a sub-style of a
-  // hybrid) is not bonded. A bonded style registers itself while it exists.
-  static BondedModel *of(LAMMPS_NS::LAMMPS *lmp);
+  // BondedModel::of(lmp): the model of this LAMMPS instance, or nullptr when the pair style (alone
+  // or a sub-style of a hybrid) is not bonded. A bonded style registers itself while it exists.
 
-  // noexcept(false) as LAMMPS_NS::Pair's, which a bonded style also derives from.
-  virtual ~BondedModel() noexcept(false);
+  ~BondedModel() noexcept(false) override = default;
 
   virtual const char *style_name() const = 0;    // for messages: "pdem/pmb"
   virtual double horizon_length() const = 0;
@@ -54,13 +53,10 @@ class BondedModel {
   virtual FixBonds *bond_storage() const = 0;
 
  protected:
-  // Called by the style's constructor and destructor. A second bonded style in one instance is an
-  // error the style reports from init_style(): register_model() returns the one already there.
-  BondedModel *register_model(LAMMPS_NS::LAMMPS *lmp);
-  void unregister_model();
-
- private:
-  LAMMPS_NS::LAMMPS *registered_in = nullptr;
+  // Called by the style's constructor (the destructor unregisters). A second bonded style in one
+  // instance is an error the style reports from init_style(): register_model() returns the one
+  // already there.
+  BondedModel *register_model(LAMMPS_NS::LAMMPS *lmp) { return RegisteredPerInstance::register_model(lmp, this); }
 };
 
 }    // namespace PDEM

@@ -323,6 +323,25 @@ TEST(FixWall, OneAndTwoRanksAgree)
       });
 }
 
+// The contact model the wall finds (contact/contact_model.h) is the pair style that exists: after
+// pdem/hertz/mindlin is replaced, the wall says it needs it instead of reaching the deleted one;
+// defined again, it is found again and the ball bounces.
+TEST(FixWall, ContactModelLeavesWithItsPairStyle)
+{
+  const std::string scene = ball_scene({0, 0, R + 1e-6}, {0, 0, -1.0}, steel_wall("zplane 0 NULL"));
+  {
+    LammpsSession lmp;
+    lmp.run(scene + "run 0\npair_style zero 0.01\npair_coeff * *");
+    const std::string err = lmp.error_of("run 0");
+    EXPECT_NE(err.find("from pair style pdem/hertz/mindlin"), std::string::npos) << err;
+  }
+  LammpsSession again;
+  again.run(scene + "run 0\npair_style zero 0.01\npair_coeff * *\n" +
+            fmt::format("pair_style pdem/hertz/mindlin\npair_coeff 1 1 E {} nu {}\n", E_steel, nu_steel) +
+            fmt::format("timestep {}\nrun 3000", Hertz{1.0}.time() / 1000.0));
+  EXPECT_GT(again.gather("v", 3)[2], 0.99) << "the ball bounced off the wall (elastic)";
+}
+
 TEST(FixWall, BadInputGivesClearErrors)
 {
   const std::string scene = PDEM::test::contact_box("sphere", 0.2, 1) +
