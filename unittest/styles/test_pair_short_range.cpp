@@ -112,7 +112,7 @@ TEST(PairShortRange, MatchesStockPeriPmb)
 TEST(PairShortRange, ConservesMomentumAndEnergy)
 {
   LammpsSession lmp;
-  lmp.run(gas(our_mass, ours) + "compute p all momentum\nthermo_style custom step ke pe etotal\nrun 0");
+  lmp.run(gas(our_mass, ours) + "thermo_style custom step ke pe etotal\nrun 0");
   auto momentum = [&]() {
     const auto v = lmp.gather("v", 3);
     double p[3] = {0, 0, 0};
