@@ -162,6 +162,10 @@ add_test(NAME profile_tool
 
 # The tools' shared package tools/pdem (logs, launcher runs, snapshots, lattice, flood fill) on
 # synthetic data; its numpy/h5py parts are skipped where PDEM_TOOLS_PYTHON is a bare python3.
+# The tools install as a package with console commands (pip install -e tools/, into a fresh venv).
+add_test(NAME tools_install
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/decks/tools_install.sh" "${PROJECT_SOURCE_DIR}" "${PDEM_TOOLS_PYTHON}")
+set_tests_properties(tools_install PROPERTIES TIMEOUT 300)
 add_test(NAME tools_package
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_tools_package.py")
 set_tests_properties(tools_package PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
