@@ -173,6 +173,9 @@ set_tests_properties(tools_package PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD
 # Every registered style has a doc page in the LAMMPS manual's layout (standard library only).
 add_test(NAME doc_pages
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_doc_pages.py")
+# The same pages as reStructuredText for a LAMMPS manual build (tools/doc_to_rst.py).
+add_test(NAME doc_rst
+  COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_doc_rst.py")
 set_tests_properties(profile_tool PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
 # The cone-crack tool on synthetic point clouds with known cones (numpy, h5py, matplotlib: the venv).
 if(EXISTS "${PDEM_PYTHON}")
