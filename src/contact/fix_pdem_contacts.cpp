@@ -101,7 +101,8 @@ void FixContacts::copy_arrays(int i, int j, int)
   ncontact[j] = ncontact[i];
   if (ncontact[i] == 0) return;
   std::memcpy(partner[j], partner[i], ncontact[i] * sizeof(tagint));
-  std::memcpy(values[j], values[i], ncontact[i] * nvalues * sizeof(double));
+  // A scene without friction or rolling keeps no values (only the last force, for damping).
+  if (nvalues > 0) std::memcpy(values[j], values[i], ncontact[i] * nvalues * sizeof(double));
 }
 
 void FixContacts::set_arrays(int i)

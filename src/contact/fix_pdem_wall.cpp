@@ -7,6 +7,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
@@ -89,6 +90,15 @@ FixWall::FixWall(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
   if (restitution >= 0.0 && damping >= 0.0) error->all(FLERR, "fix pdem/wall: give restitution or damping, not both");
   if (!given(wall_G)) wall_G = laws::shear_modulus_from(wall_E, wall_nu);
 
+  // The damping ratio for the contact's end as this wall has it (as pair pdem/hertz/mindlin); the
+  // clamped one is an integration of about 25 ms, done once here rather than at every run.
+  psi_n = 0.0;
+  if (damping >= 0.0) psi_n = damping;
+  else if (restitution >= 0.0)
+    psi_n = limit_damping ? laws::damping_ratio_from_clamped_restitution(restitution)
+                          : laws::damping_ratio_from_restitution(restitution);
+  psi_t = tangential_damping >= 0.0 ? tangential_damping : psi_n;
+
   history_width = walls() * values_per_wall();
   vector_flag = 1;
   size_vector = 4;
@@ -124,6 +134,10 @@ void FixWall::init()
                       "or 'atom_style hybrid sphere peri'");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix pdem/wall does not support run_style respa: use run_style verlet");
+  const int *periodic = domain->periodicity;
+  if ((shape == Shape::PLANE && periodic[axis]) || (shape == Shape::ZCYLINDER && (periodic[0] || periodic[1])))
+    error->all(FLERR, "fix pdem/wall: a {} wall in a periodic dimension: make the box's boundary there non-periodic "
+                      "(boundary f, s or m)", shape == Shape::ZCYLINDER ? "zcylinder" : "plane");
   const ContactModel *pair = ContactModel::of(lmp);
   if (!pair)
     error->all(FLERR, "fix pdem/wall takes the material of the atoms' types (E, nu) from pair style "
@@ -141,13 +155,6 @@ void FixWall::init()
     }
     pd_type[t] = pd && pd->is_pd_type(t);
   }
-  // The damping ratio for the contact's end as this wall has it (as pair pdem/hertz/mindlin).
-  psi_n = 0.0;
-  if (damping >= 0.0) psi_n = damping;
-  else if (restitution >= 0.0)
-    psi_n = limit_damping ? laws::damping_ratio_from_clamped_restitution(restitution)
-                          : laws::damping_ratio_from_restitution(restitution);
-  psi_t = tangential_damping >= 0.0 ? tangential_damping : psi_n;
 }
 
 void FixWall::setup(int vflag)

@@ -386,12 +386,11 @@ void PairHertzMindlin::eval(int eflag, int vflag)
     // partner_average: i's forces are divided by its number of touching partners N_i.
     double share = 1.0;
     if constexpr (AVERAGE) {
-      int touching = 0;
+      int touching = 0;    // by the force loop's own test, so that the two agree at D = 0
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-        const double reach = radius[i] + radius[j];
-        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) touching++;
+        laws::ContactGeometry g;
+        if (laws::sphere_sphere_geometry(x[i], x[j], radius[i], radius[j], g)) touching++;
       }
       if (touching > 1) share = 1.0 / touching;
     }
@@ -549,7 +548,9 @@ void PairHertzMindlin::compute(int eflag, int vflag)
           atom->f[i][k] = before[6 * i + k] + last[k], atom->torque[i][k] = before[6 * i + 3 + k] + last[3 + k];
     contacts->read_from_restart = false;
   }
-  if (!fixed_step_warned && (update->setupflag || update->ntimestep % check_every == 0)) check_fixed_time_step();
+  // Dynamics only: a minimization's "time step" is not one.
+  if (!fixed_step_warned && update->whichflag == 1 && (update->setupflag || update->ntimestep % check_every == 0))
+    check_fixed_time_step();
 }
 
 // PD points joined by an intact bond interact through the bond, not by contact (i local).
@@ -690,11 +691,14 @@ double PairHertzMindlin::contact_time_step(double steps)
   // Pairs not yet in the neighbor list: no atom that touches anything may move more than half the
   // skin in one step, or two could pass from beyond the list's reach to deep overlap (or through
   // each other) between two checks of the list.
+  // The list is checked every `every` steps and not rebuilt within `delay` of the last build: the
+  // half skin has to last that many steps.
+  const double steps_between_checks = std::max({1, neighbor->every, neighbor->delay});
   if (neighbor->skin > 0.0)
     for (int i = 0; i < atom->nlocal; i++) {
       if (!touches_any(type[i])) continue;
       const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-      if (speed > 0.0) local = std::min(local, 0.5 * neighbor->skin / speed);
+      if (speed > 0.0) local = std::min(local, 0.5 * neighbor->skin / (speed * steps_between_checks));
     }
   double dt = HUGE_VAL;
   MPI_Allreduce(&local, &dt, 1, MPI_DOUBLE, MPI_MIN, world);

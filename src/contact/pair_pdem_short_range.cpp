@@ -116,6 +116,7 @@ void PairShortRange::init_style()
                         "'spacing l' or define a lattice");
     spacing_used = domain->lattice->xlattice;
   }
+  stiffness_ready = false;
   neighbor->add_request(this);
 }
 
@@ -127,9 +128,14 @@ double PairShortRange::init_one(int i, int j)
   return rule.lattice_reach * spacing_used;
 }
 
-// The stiffness from pdem/pmb's micromodulus, once that style has derived it for this run.
-void PairShortRange::setup()
+void PairShortRange::setup() { derive_stiffness(); }
+
+// The stiffness from pdem/pmb's micromodulus, once that style has derived it for this run: at the
+// run's set-up, or at the first force evaluation where LAMMPS skips the set-up (rerun, and other
+// commands that use Verlet's minimal set-up).
+void PairShortRange::derive_stiffness()
 {
+  stiffness_ready = true;
   const BondedModel *model = BondedModel::of(lmp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
@@ -147,6 +153,7 @@ void PairShortRange::setup()
 
 void PairShortRange::compute(int eflag, int vflag)
 {
+  if (!stiffness_ready) derive_stiffness();
   ev_init(eflag, vflag);
   double **x = atom->x, **f = atom->f, **x0 = atom->x0;
   const double *vfrac = atom->vfrac;
@@ -190,7 +197,7 @@ void PairShortRange::write_restart_settings(FILE *fp)
 {
   write_restart_layout(fp, restart_layout);
   // The spacing in force (the lattice's, once a run has taken it): a restart file has no lattice.
-  const double values[4] = {factor, rule.bond_reach, rule.lattice_reach, spacing_used > 0.0 ? spacing_used : spacing};
+  const double values[4] = {factor, rule.bond_reach, rule.lattice_reach, spacing > 0.0 ? spacing : spacing_used};
   fwrite(values, sizeof(double), 4, fp);
 }
 

@@ -33,6 +33,8 @@ class PairShortRange : public LAMMPS_NS::Pair {
   double spacing_used = 0.0;   // the one in force this run
   double **stiffness_in = nullptr;    // per type pair as given (NaN: from pdem/pmb)
   double **stiffness = nullptr;       // k per type pair, N/m^7
+  bool stiffness_ready = false;
+  void derive_stiffness();
   void allocate();
 };
 

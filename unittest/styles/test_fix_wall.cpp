@@ -366,6 +366,13 @@ TEST(FixWall, BadInputGivesClearErrors)
       {"pair_style zero 0.01\npair_coeff * *\nfix w all pdem/wall zplane 0 NULL" + ok + "\nrun 0",
        "takes the material of the atoms' types (E, nu) from pair style pdem/hertz/mindlin"},
   });
+  {
+    LammpsSession lmp;
+    std::string periodic = scene;
+    periodic.replace(periodic.find("boundary f f f"), 14, "boundary f f p");
+    const std::string err = lmp.error_of(periodic + "fix w all pdem/wall zplane 0 NULL" + ok + "\nrun 0");
+    EXPECT_NE(err.find("a plane wall in a periodic dimension"), std::string::npos) << err;
+  }
   // Errors of one atom stop the rank that holds it (error->one): checked on one rank, where the
   // library interface returns the message (on several, the others would wait in a collective).
   if (LammpsSession::world_size() > 1) return;

@@ -882,6 +882,18 @@ TEST(PairHertzMindlin, PartnerAverageBreaksMomentumBalanceByTheImbalance)
   for (size_t k = 0; k < two_avg.size(); k++) EXPECT_EQ(two_avg[k], two_pair[k]) << "component " << k;
 }
 
+// Friction dropped between runs of a damped scene: the history keeps its partners but no values
+// (only the last contact force, for exact restarts); moving such records between atoms (here by
+// delete_atoms, which compacts the arrays) once dereferenced the freed values and crashed.
+TEST(PairHertzMindlin, FrictionDroppedBetweenRunsKeepsRunning)
+{
+  LammpsSession lmp;
+  lmp.run(sphere_cloud(all_effects) + "run 2000");
+  lmp.run(fmt::format("pair_coeff * * E {} nu {} restitution 0.6\nrun 0\n", E_steel, nu_steel) +
+          "group first id 1\ndelete_atoms group first\nrun 200");
+  EXPECT_EQ(lmp.thermo("step"), 2200.0);
+}
+
 TEST(PairHertzMindlin, BadInputGivesClearErrors)
 {
   const std::string scene = R"(

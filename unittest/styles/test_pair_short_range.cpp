@@ -204,6 +204,37 @@ TEST(PairShortRange, RestartContinuesTheRun)
   EXPECT_GT(largest_difference(straight, defaults), 1e-9) << "the settings did not matter: the test proves nothing";
 }
 
+// rerun uses Verlet's minimal set-up, which skips the pair styles' setup(): the stiffness is
+// derived at the first force evaluation then. A squeezed block's energy read back from its dump
+// equals the run's (it was 0 before).
+TEST(PairShortRange, RerunSeesTheForce)
+{
+  const std::string dump = scratch_path("squeezed.dump");
+  LammpsSession lmp;
+  lmp.run(fmt::format(R"(units si
+atom_style peri
+atom_modify map array
+boundary s s s
+lattice sc {0}
+region b block 0 4 0 4 0 4
+create_box 1 b
+create_atoms 1 region b
+set group all volume {1}
+set group all mass {2}
+{3}
+compute p all pair pdem/short/range
+thermo_style custom step c_p
+run 0
+)",
+                      dx, V, rho * V, ours));
+  lmp.run("displace_atoms all ramp x 0 0 x 0 1 units box\nchange_box all x scale 0.85 remap\nrun 0\nwrite_dump all custom " +
+          dump + " id x y z modify format float %.17g");
+  const double direct = lmp.global_compute("p");
+  ASSERT_GT(direct, 0.0);
+  lmp.run("rerun " + dump + " dump x y z");
+  EXPECT_NEAR(lmp.global_compute("p"), direct, 1e-12 * direct);
+}
+
 TEST(PairShortRange, BadInputGivesClearErrors)
 {
   const std::string scene = "units si\natom_style peri\natom_modify map array\nlattice sc 0.0005\n"
