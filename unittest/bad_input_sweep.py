@@ -128,9 +128,12 @@ CASES = [
     # fix pdem/wall
     ("wall: no wall style", SPHERES + HM + "fix w all pdem/wall\n", "expected 'fix ID group pdem/wall"),
     ("wall: no material", SPHERES + HM + "fix w all pdem/wall zplane 0 NULL\n", "needs the wall's E and nu"),
-    ("wall: through an atom", SPHERES + HM + "fix w all pdem/wall zplane 0.6 NULL E 206e9 nu 0.28\nfix nve all nve/sphere\n"
+    ("wall: in a periodic dimension", SPHERES + HM + "fix w all pdem/wall zplane 0 NULL E 206e9 nu 0.28\nrun 0\n",
+     "a plane wall in a periodic dimension"),
+    ("wall: through an atom", SPHERES.replace("comm_modify", "boundary f f f\ncomm_modify") + HM + "fix w all pdem/wall zplane 0.6 NULL E 206e9 nu 0.28\nfix nve all nve/sphere\n"
      "run 1\n", "has its centre at or beyond the lo wall zplane at 0.6"),
-    ("wall: without the contact pair", SPHERES + "pair_style zero 0.01\npair_coeff * *\n"
+    ("wall: without the contact pair", SPHERES.replace("comm_modify", "boundary f f f\ncomm_modify") +
+     "pair_style zero 0.01\npair_coeff * *\n"
      "fix w all pdem/wall zplane 0 NULL E 206e9 nu 0.28\nrun 0\n", "from pair style pdem/hertz/mindlin"),
     # fix pdem/adapt
     ("adapt: no N", SPHERES + HM + "fix a all pdem/adapt\n", "expected 'fix ID group pdem/adapt N"),
