@@ -69,6 +69,30 @@ double largest_difference(const std::vector<double> &a, const std::vector<double
   return d;
 }
 
+// A lattice block (region 0..n spacings on each side), bonded by pdem/pmb and with the short-range
+// force, its short-range energy as compute p.
+std::string block(int n)
+{
+  return fmt::format(R"(units si
+atom_style peri
+atom_modify map array
+boundary s s s
+lattice sc {0}
+region b block 0 {4} 0 {4} 0 {4}
+create_box 1 b
+create_atoms 1 region b
+set group all volume {1}
+set group all mass {2}
+{3}
+compute p all pair pdem/short/range
+thermo_style custom step pe c_p
+)",
+                     dx, V, rho * V, ours, n);
+}
+
+// Squeezed to 0.85 of its size in x: lattice neighbours along x at 0.85 dx, inside 0.9 of it.
+const std::string squeeze = "displace_atoms all ramp x 0 0 x 0 1 units box\nchange_box all x scale 0.85 remap\n";
+
 }    // namespace
 
 // The same gas under stock peri/pmb (pair_coeff c horizon s00 alpha, mass = density in rmass,
@@ -138,25 +162,10 @@ TEST(PairShortRange, ConservesMomentumAndEnergy)
 // spacing, beyond 0.9 of it. Squeezed to 0.85 of its size in x, it does.
 TEST(PairShortRange, AnUndeformedBodyFeelsNothing)
 {
-  const std::string block = fmt::format(R"(units si
-atom_style peri
-atom_modify map array
-boundary s s s
-lattice sc {0}
-region b block 0 5 0 5 0 5
-create_box 1 b
-create_atoms 1 region b
-set group all volume {1}
-set group all mass {2}
-{3}
-compute p all pair pdem/short/range
-thermo_style custom step pe c_p
-)",
-                                        dx, V, rho * V, ours);
   LammpsSession lmp;
-  lmp.run(block + "run 0");
+  lmp.run(block(5) + "run 0");
   EXPECT_EQ(lmp.global_compute("p"), 0.0);
-  lmp.run("displace_atoms all ramp x 0 0 x 0 1 units box\nchange_box all x scale 0.85 remap\nrun 0");
+  lmp.run(squeeze + "run 0");
   EXPECT_GT(lmp.global_compute("p"), 0.0) << "neighbours pressed to 0.85 of a spacing repel";
 }
 
@@ -211,24 +220,8 @@ TEST(PairShortRange, RerunSeesTheForce)
 {
   const std::string dump = scratch_path("squeezed.dump");
   LammpsSession lmp;
-  lmp.run(fmt::format(R"(units si
-atom_style peri
-atom_modify map array
-boundary s s s
-lattice sc {0}
-region b block 0 4 0 4 0 4
-create_box 1 b
-create_atoms 1 region b
-set group all volume {1}
-set group all mass {2}
-{3}
-compute p all pair pdem/short/range
-thermo_style custom step c_p
-run 0
-)",
-                      dx, V, rho * V, ours));
-  lmp.run("displace_atoms all ramp x 0 0 x 0 1 units box\nchange_box all x scale 0.85 remap\nrun 0\nwrite_dump all custom " +
-          dump + " id x y z modify format float %.17g");
+  lmp.run(block(4) + "run 0");
+  lmp.run(squeeze + "run 0\nwrite_dump all custom " + dump + " id x y z modify format float %.17g");
   const double direct = lmp.global_compute("p");
   ASSERT_GT(direct, 0.0);
   lmp.run("rerun " + dump + " dump x y z");
