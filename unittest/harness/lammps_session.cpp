@@ -214,6 +214,23 @@ std::string pd_deck_header(const std::string &atom_style, const std::string &nei
   return text;
 }
 
+std::string log_of(const std::string &commands, const std::string &name)
+{
+  const std::string log = scratch_path(name);
+  {
+    LammpsSession lmp;
+    lmp.run("log " + log + "\n" + commands + "\nlog none");
+  }
+  return LammpsSession::world_rank() == 0 ? read_file(log) : std::string();
+}
+
+size_t occurrences(const std::string &text, const std::string &what)
+{
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) n++;
+  return n;
+}
+
 std::string read_file(const std::string &path)
 {
   std::ifstream in(path, std::ios::binary);

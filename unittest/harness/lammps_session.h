@@ -118,6 +118,13 @@ std::string ball_over_bed(double R, double z0, double vx, double vz, const std::
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);
 
+// The log LAMMPS writes while a fresh session runs `commands` (for warnings, which the library
+// interface does not return): its text on rank 0, empty on the other ranks. `name` is the log's
+// file name in the test's scratch folder.
+std::string log_of(const std::string &commands, const std::string &name = "session.log");
+// How often `what` occurs in `text`.
+size_t occurrences(const std::string &text, const std::string &what);
+
 // The whole content of a file (a LAMMPS log, a restart file), empty if it cannot be read.
 std::string read_file(const std::string &path);
 

@@ -363,6 +363,13 @@ TEST(FixWall, BadInputGivesClearErrors)
       {"fix w all pdem/wall zplane 0 NULL" + ok + " friction", "keyword friction needs a value"},
       {"fix w all pdem/wall zplane 0 NULL" + ok + " limit_damping maybe", "keyword limit_damping expects yes or no"},
       {"fix w all pdem/wall zplane 0 NULL" + ok + " colour red", "unknown keyword 'colour'"},
+      {"fix w all pdem/wall zplane 0 NULL" + ok + " G -1", "keyword G expects a positive number"},
+      {"fix w all pdem/wall zplane 0 NULL" + ok + " damping -0.1", "keyword damping expects a number >= 0"},
+      {"fix w all pdem/wall zplane 0 NULL" + ok + " tangential_damping x",
+       "keyword tangential_damping expects a number (tangential damping ratio psi_t), got 'x'"},
+      {"fix w all pdem/wall zplane 0 NULL" + ok + " rolling -1", "keyword rolling expects a number >= 0"},
+      {"fix w all pdem/wall zplane 0 NULL E -5 nu 0.28", "keyword E expects a positive number"},
+      {"fix w all pdem/wall zcylinder" + ok, "keyword zcylinder expects a number"},
       {"pair_style zero 0.01\npair_coeff * *\nfix w all pdem/wall zplane 0 NULL" + ok + "\nrun 0",
        "takes the material of the atoms' types (E, nu) from pair style pdem/hertz/mindlin"},
   });

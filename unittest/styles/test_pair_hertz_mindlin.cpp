@@ -785,20 +785,12 @@ TEST(PairHertzMindlin, FixedStepAboveTheContactLimitIsWarned)
   for (const Case &c : {Case{fmt::format("timestep {}", h.time() / 4.0), true},
                         Case{fmt::format("timestep {}", h.time() / 200.0), false},
                         Case{fmt::format("timestep {}\nfix a all pdem/adapt 1 contact 10", h.time() / 4.0), false}}) {
-    const std::string log = scratch_path("coarse.log");
-    {
-      LammpsSession lmp;
-      lmp.run("log " + log + "\n" +
-              two_spheres(0.01, 1e-6, 1.0, fmt::format("pair_coeff 1 1 E {} nu {} restitution 0.5", E_steel, nu_steel)) +
-              c.setting + "\nrun 400\nlog none");
-    }
+    const std::string text = PDEM::test::log_of(
+        two_spheres(0.01, 1e-6, 1.0, fmt::format("pair_coeff 1 1 E {} nu {} restitution 0.5", E_steel, nu_steel)) +
+        c.setting + "\nrun 400");
     if (LammpsSession::world_rank() != 0) continue;
-    const std::string text = PDEM::test::read_file(log);
-    size_t n = 0;
-    for (size_t at = text.find("is above the contact resolution limit"); at != std::string::npos;
-         at = text.find("is above the contact resolution limit", at + 1))
-      n++;
-    EXPECT_EQ(n, c.warned ? 1u : 0u) << c.setting << "\n" << text;
+    EXPECT_EQ(PDEM::test::occurrences(text, "is above the contact resolution limit"), c.warned ? 1u : 0u)
+        << c.setting << "\n" << text;
   }
 }
 

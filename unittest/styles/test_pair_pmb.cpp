@@ -1207,24 +1207,14 @@ TEST(PairPMB, FixedStepAboveTheStabilityLimitIsWarned)
   };
   for (const Case &c : {Case{"timestep 4e-7", true}, Case{"timestep 5e-8", false},
                         Case{"timestep 4e-7\nfix dt all pdem/adapt 1 pd 0.8", false}}) {
-    const std::string log = scratch_path("unstable.log");
-    {
-      LammpsSession lmp;
-      lmp.run("log " + log + "\n" +
-              block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx),
-                    fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
-              "fix nve all nve\n" + c.setting + "\nrun 0\nrun 0\nlog none");
-    }
+    const std::string text = PDEM::test::log_of(
+        block(dx, 4, 4, 4, fmt::format("pdem/pmb {}", 3.0001 * dx), fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
+        "fix nve all nve\n" + c.setting + "\nrun 0\nrun 0");
     if (LammpsSession::world_rank() != 0) continue;
-    const std::string text = PDEM::test::read_file(log);
-    const auto count = [&](const std::string &what) {
-      size_t n = 0;
-      for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) n++;
-      return n;
-    };
     SCOPED_TRACE(c.setting);
-    EXPECT_EQ(count("timestep 4e-07 is above the PD stability limit"), c.warned ? 1u : 0u) << "once, then not again";
-    EXPECT_EQ(count("is above the PD stability limit"), c.warned ? 1u : 0u) << text;
+    EXPECT_EQ(PDEM::test::occurrences(text, "timestep 4e-07 is above the PD stability limit"), c.warned ? 1u : 0u)
+        << "once, then not again";
+    EXPECT_EQ(PDEM::test::occurrences(text, "is above the PD stability limit"), c.warned ? 1u : 0u) << text;
   }
 }
 
@@ -1259,16 +1249,11 @@ TEST(PairPMB, PointsWithoutBondsAreCountedInAWarning)
 {
   const double dx = 0.0005;
   for (const double delta : {0.4 * dx, 3.0002 * dx}) {
-    const std::string log = scratch_path("lonely.log");
-    {
-      LammpsSession lmp;
-      lmp.run("log " + log + "\n" +
-              block(dx, 4, 4, 4, fmt::format("pdem/pmb {} partial_volume no", delta),
-                    fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
-              "fix nve all nve\ntimestep 1e-9\nrun 0\nlog none");
-    }
+    const std::string text = PDEM::test::log_of(
+        block(dx, 4, 4, 4, fmt::format("pdem/pmb {} partial_volume no", delta),
+              fmt::format("pair_coeff 1 1 E {} rho {} s0 5e-4", E, rho)) +
+        "fix nve all nve\ntimestep 1e-9\nrun 0");
     if (LammpsSession::world_rank() != 0) continue;
-    const std::string text = PDEM::test::read_file(log);
     if (delta < dx)
       EXPECT_NE(text.find("WARNING: pair pdem/pmb: 125 of 125 PD points have no bond within the horizon 0.0002 "
                           "(largest spacing V^(1/3) = 0.0005)"),
