@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -24,34 +25,68 @@ FixContacts::FixContacts(LAMMPS *lmp, int narg, char **arg) : FixPerAtomRecords(
 FixContacts::~FixContacts()
 {
   memory->destroy(ncontact);
-  memory->destroy(partner);
-  memory->destroy(values);
+  memory->destroy(first);
   memory->destroy(last_force);
 }
 
-void FixContacts::reallocate(int new_width, int new_nvalues)
+// A new number of values per contact keeps the first values of each record (zeros for new ones).
+void FixContacts::set_values_per_contact(int n)
 {
-  tagint **old_partner = partner;
-  double **old_values = values;
-  partner = nullptr, values = nullptr;
-  if (new_width > 0) {
-    memory->create(partner, nmax_local, new_width, "pdem/contacts:partner");
-    if (new_nvalues > 0) memory->create(values, nmax_local, new_width * new_nvalues, "pdem/contacts:values");
-  }
-  const int keep_values = std::min(nvalues, new_nvalues);
-  for (int i = 0; i < atom->nlocal; i++) {
-    ncontact[i] = std::min(ncontact[i], new_width);
-    for (int k = 0; k < ncontact[i]; k++) {
-      partner[i][k] = old_partner[i][k];
-      for (int v = 0; v < new_nvalues; v++)
-        values[i][k * new_nvalues + v] = v < keep_values ? old_values[i][k * nvalues + v] : 0.0;
+  if (n == nvalues) return;
+  std::vector<double> restrided;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    const double *r = records_of(i);
+    const bigint at = static_cast<bigint>(restrided.size());
+    for (int k = 0; k < ncontact[i]; k++, r += stride()) {
+      restrided.push_back(r[0]);
+      for (int v = 0; v < n; v++) restrided.push_back(v < nvalues ? r[1 + v] : 0.0);
     }
+    first[i] = at;
   }
-  memory->destroy(old_partner);
-  memory->destroy(old_values);
-  width = new_width;
-  nvalues = new_nvalues;
-  maxexchange = 1 + width * (1 + nvalues) + last_force_values();
+  pool.swap(restrided);
+  nvalues = n;
+  int most = 0;
+  for (int i = 0; i < nlocal; i++) most = std::max(most, ncontact[i]);
+  update_maxexchange(most);
+}
+
+void FixContacts::update_maxexchange(int most_contacts)
+{
+  maxexchange = std::max(maxexchange, 1 + most_contacts * stride() + last_force_values());
+}
+
+void FixContacts::begin_rewrite()
+{
+  next_pool.clear();
+  next_first.assign(atom->nlocal, -1);
+}
+
+void FixContacts::rewrite(int i, int n, const tagint *partners, const double *values)
+{
+  next_first[i] = static_cast<bigint>(next_pool.size());
+  ncontact[i] = n;
+  for (int k = 0; k < n; k++) {
+    next_pool.push_back(ubuf(partners[k]).d);
+    next_pool.insert(next_pool.end(), values + k * nvalues, values + (k + 1) * nvalues);
+  }
+}
+
+void FixContacts::end_rewrite()
+{
+  const int nlocal = atom->nlocal;
+  int most = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (next_first[i] < 0) {    // not rewritten: its old records move over
+      const double *r = records_of(i);
+      next_first[i] = static_cast<bigint>(next_pool.size());
+      next_pool.insert(next_pool.end(), r, r + static_cast<size_t>(ncontact[i]) * stride());
+    }
+    first[i] = next_first[i];
+    most = std::max(most, ncontact[i]);
+  }
+  pool.swap(next_pool);
+  update_maxexchange(most);
 }
 
 void FixContacts::keep_last_force(bool keep)
@@ -64,17 +99,7 @@ void FixContacts::keep_last_force(bool keep)
     memory->destroy(last_force);
     last_force = nullptr;
   }
-  maxexchange = 1 + width * (1 + nvalues) + last_force_values();
-}
-
-void FixContacts::set_values_per_contact(int n)
-{
-  if (n != nvalues) reallocate(std::max(width, 4), n);
-}
-
-void FixContacts::ensure_width(int n)
-{
-  if (n > width) reallocate(std::max(n, 2 * width), nvalues);
+  maxexchange = std::max(maxexchange, 1 + last_force_values());
 }
 
 int FixContacts::setmask() { return LAMMPS_NS::FixConst::POST_RUN; }
@@ -84,56 +109,55 @@ void FixContacts::post_run() { profile::report(lmp, world); }
 void FixContacts::grow_arrays(int nmax)
 {
   memory->grow(ncontact, nmax, "pdem/contacts:ncontact");
+  memory->grow(first, nmax, "pdem/contacts:first");
+  for (int i = nmax_local; i < nmax; i++) ncontact[i] = 0, first[i] = 0;
   if (last_force) {
     memory->grow(last_force, nmax, 7, "pdem/contacts:last_force");
     for (int i = nmax_local; i < nmax; i++) last_force[i][0] = -1.0;
   }
   nmax_local = nmax;
-  if (width > 0) {
-    memory->grow(partner, nmax, width, "pdem/contacts:partner");
-    if (nvalues > 0) memory->grow(values, nmax, width * nvalues, "pdem/contacts:values");
-  }
 }
 
+// Atom j takes atom i's place (LAMMPS moves atoms this way when they migrate or are sorted): it
+// takes over i's records in the pool.
 void FixContacts::copy_arrays(int i, int j, int)
 {
   if (last_force) std::memcpy(last_force[j], last_force[i], 7 * sizeof(double));
   ncontact[j] = ncontact[i];
-  if (ncontact[i] == 0) return;
-  std::memcpy(partner[j], partner[i], ncontact[i] * sizeof(tagint));
-  // A scene without friction or rolling keeps no values (only the last force, for damping).
-  if (nvalues > 0) std::memcpy(values[j], values[i], ncontact[i] * nvalues * sizeof(double));
+  first[j] = first[i];
 }
 
 void FixContacts::set_arrays(int i)
 {
   ncontact[i] = 0;
+  first[i] = 0;
   if (last_force) last_force[i][0] = -1.0;
 }
 
 int FixContacts::pack_exchange(int i, double *buf)
 {
-  int m = 0;
-  buf[m++] = ncontact[i];
-  for (int k = 0; k < ncontact[i]; k++) {
-    buf[m++] = ubuf(partner[i][k]).d;
-    for (int v = 0; v < nvalues; v++) buf[m++] = values[i][k * nvalues + v];
-  }
+  const int n = ncontact[i], values = n * stride();
+  buf[0] = n;
+  if (n > 0) std::memcpy(buf + 1, records_of(i), values * sizeof(double));
+  int m = 1 + values;
   if (last_force)
     for (int k = 0; k < 7; k++) buf[m++] = last_force[i][k];
   return m;
 }
 
+int FixContacts::append(int i, const double *buf)
+{
+  const int n = static_cast<int>(buf[0]);
+  ncontact[i] = n;
+  first[i] = static_cast<bigint>(pool.size());
+  pool.insert(pool.end(), buf + 1, buf + 1 + static_cast<size_t>(n) * stride());
+  update_maxexchange(n);
+  return 1 + n * stride();
+}
+
 int FixContacts::unpack_exchange(int i, double *buf)
 {
-  int m = 0;
-  const int n = static_cast<int>(buf[m++]);
-  ensure_width(n);
-  ncontact[i] = n;
-  for (int k = 0; k < n; k++) {
-    partner[i][k] = (tagint) ubuf(buf[m++]).i;
-    for (int v = 0; v < nvalues; v++) values[i][k * nvalues + v] = buf[m++];
-  }
+  int m = append(i, buf);
   if (last_force)
     for (int k = 0; k < 7; k++) last_force[i][k] = buf[m++];
   return m;
@@ -147,7 +171,10 @@ constexpr double restart_layout = restart_layout_tag(5, 2);
 
 void FixContacts::write_restart(FILE *fp)
 {
-  const double state[4] = {restart_layout, (double) width, (double) nvalues, keeps_last_force() ? 1.0 : 0.0};
+  // The second value was the width of per-atom arrays the records once had; readers ignore it.
+  int most = 0;
+  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, ncontact[i]);
+  const double state[4] = {restart_layout, (double) most, (double) nvalues, keeps_last_force() ? 1.0 : 0.0};
   write_global(fp, state, 4);
 }
 
@@ -158,18 +185,28 @@ void FixContacts::restart(char *buf)
     error->all(FLERR, "fix {}: the restart file holds the contact history in another layout ({:#x}, this plugin "
                       "reads {:#x}): it was written by another version of PDEM; start the run from its deck",
                style, static_cast<std::uint32_t>(list[0]), static_cast<std::uint32_t>(restart_layout));
-  reallocate(std::max(width, static_cast<int>(list[1])), static_cast<int>(list[2]));
+  set_values_per_contact(static_cast<int>(list[2]));
   keep_last_force(list[3] != 0.0);
   read_from_restart = true;
 }
 
-int FixContacts::size_restart(int i) { return 2 + ncontact[i] * (1 + nvalues) + last_force_values(); }
-int FixContacts::maxsize_restart() { return 2 + width * (1 + nvalues) + last_force_values(); }
+int FixContacts::size_restart(int i) { return 2 + ncontact[i] * stride() + last_force_values(); }
+
+// The file holds one size for every rank's atoms (read_restart sizes each atom's store by it, rank
+// 0 writes it): the largest record of any rank. LAMMPS calls this on every rank.
+int FixContacts::maxsize_restart()
+{
+  int most = 0, most_anywhere = 0;
+  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, ncontact[i]);
+  MPI_Allreduce(&most, &most_anywhere, 1, MPI_INT, MPI_MAX, world);
+  return 2 + most_anywhere * stride() + last_force_values();
+}
 
 double FixContacts::memory_usage()
 {
-  return (double) nmax_local *
-      (sizeof(int) + width * (sizeof(tagint) + nvalues * sizeof(double)) + last_force_values() * sizeof(double));
+  return (double) nmax_local * (sizeof(int) + sizeof(bigint) + last_force_values() * sizeof(double)) +
+      (double) (pool.capacity() + next_pool.capacity()) * sizeof(double) +
+      (double) next_first.capacity() * sizeof(bigint);
 }
 
 }    // namespace PDEM

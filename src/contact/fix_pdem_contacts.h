@@ -3,11 +3,20 @@
 // Created by pair pdem/hertz/mindlin only when a deck asks for an effect that needs history
 // (friction, rolling). Each atom keeps its own record of every partner it touches, with that
 // contact's history values (i's view; the partner keeps the mirror image). Records migrate with
-// atoms and go into restart files; their width grows on demand.
+// atoms and go into restart files.
+//
+// The records of all atoms lie in one pool, each atom's contacts contiguous: a sphere among PD
+// points touches hundreds of them while a point touches a few, so a per-atom array as wide as the
+// widest record would give every point the sphere's width (256 contacts: 7 kB per atom, read at
+// every step; doc/performance.md section 7.4). The pair style rewrites the records of every atom
+// at each step into a second pool (begin_rewrite / rewrite / end_rewrite), which also drops the
+// space of records that moved away.
 #ifndef PDEM_FIX_CONTACTS_H
 #define PDEM_FIX_CONTACTS_H
 
 #include "common/fix_peratom_records.h"
+
+#include <vector>
 
 namespace PDEM {
 
@@ -19,16 +28,42 @@ class FixContacts : public FixPerAtomRecords {
   // Number of doubles per contact; set by the pair style before the first run.
   void set_values_per_contact(int n);
   int values_per_contact() const { return nvalues; }
-  // Makes room for `n` contacts per atom (rarely: widths only grow).
-  void ensure_width(int n);
 
   // History of atom i with partner `tag`, or nullptr.
-  double *find(int i, LAMMPS_NS::tagint tag) const
+  double *find(int i, LAMMPS_NS::tagint tag)
   {
-    for (int k = 0; k < ncontact[i]; k++)
-      if (partner[i][k] == tag) return &values[i][k * nvalues];
+    double *r = records_of(i);
+    for (int k = 0; k < ncontact[i]; k++, r += stride())
+      if (partner_of(r) == tag) return r + 1;
     return nullptr;
   }
+  // The same, for partners asked in the order of i's records (the pair style writes them in the
+  // order of its candidate list, which lasts until the next re-neighbouring): `next` is the record
+  // after the last one found, so that a walk through the candidates reads each record once instead
+  // of searching i's records for every partner; a partner elsewhere is searched for.
+  double *find_from(int i, LAMMPS_NS::tagint tag, int &next)
+  {
+    double *r = records_of(i);
+    if (next < ncontact[i] && partner_of(r + next * stride()) == tag) return r + (next++) * stride() + 1;
+    for (int k = 0; k < ncontact[i]; k++)
+      if (partner_of(r + k * stride()) == tag) {
+        next = k + 1;
+        return r + k * stride() + 1;
+      }
+    return nullptr;
+  }
+  // Number of contacts atom i has on record.
+  int contacts_of(int i) const { return ncontact[i]; }
+  // Partner ID and values of atom i's contact k (tests, diagnostics).
+  LAMMPS_NS::tagint partner_of(int i, int k) { return partner_of(records_of(i) + k * stride()); }
+  const double *values_of(int i, int k) { return records_of(i) + k * stride() + 1; }
+
+  // The per-step rewrite: between begin_rewrite() and end_rewrite(), rewrite(i, ...) gives local
+  // atom i its records anew (n partners, n * values_per_contact() values); atoms not rewritten
+  // keep theirs. Records read in between (find, find_from) are the old ones.
+  void begin_rewrite();
+  void rewrite(int i, int n, const LAMMPS_NS::tagint *partners, const double *values);
+  void end_rewrite();
 
   // No per-step work; at a run's end it prints the plugin's section timers when they are on.
   int setmask() override;
@@ -66,16 +101,23 @@ class FixContacts : public FixPerAtomRecords {
   }
   bool read_from_restart = false;    // set when a restart file filled the records; the pair clears it
 
-  int *ncontact = nullptr;
-  LAMMPS_NS::tagint **partner = nullptr;
-  double **values = nullptr;    // ncontact[i] * nvalues doubles per atom
-  int width = 0;                // contacts per atom the arrays can hold
-
  private:
   int nvalues = 0, nmax_local = 0;
+  int stride() const { return 1 + nvalues; }    // a record: the partner's ID (as bits), then its values
+  static LAMMPS_NS::tagint partner_of(const double *record)
+  {
+    return static_cast<LAMMPS_NS::tagint>(LAMMPS_NS::ubuf(record[0]).i);
+  }
+  double *records_of(int i) { return pool.data() + first[i]; }
+  // Appends atom i's records (from buf, in the exchange layout) to the pool.
+  int append(int i, const double *buf);
+  void update_maxexchange(int most_contacts);
+  int *ncontact = nullptr;                 // per atom
+  LAMMPS_NS::bigint *first = nullptr;      // per atom: where its records start in the pool
+  std::vector<double> pool, next_pool;     // the records; the pool being rewritten
+  std::vector<LAMMPS_NS::bigint> next_first;    // per local atom during a rewrite, -1: not rewritten
   double **last_force = nullptr;    // nmax x 7, or nullptr
   int last_force_values() const { return last_force ? 7 : 0; }
-  void reallocate(int new_width, int new_nvalues);
 };
 
 }    // namespace PDEM

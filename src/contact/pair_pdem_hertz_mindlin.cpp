@@ -372,6 +372,7 @@ void PairHertzMindlin::eval(int eflag, int vflag)
 
   std::vector<tagint> new_partner;
   std::vector<double> new_values;
+  if (HISTORY && !setup) contacts->begin_rewrite();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
@@ -383,6 +384,7 @@ void PairHertzMindlin::eval(int eflag, int vflag)
     // This pair's force and torque on i, in the order they are added to f and torque (DAMP: kept).
     double F_sum[3] = {0.0, 0.0, 0.0}, T_sum[3] = {0.0, 0.0, 0.0};
     bool touched = false;
+    int next_record = 0;    // i's records are in candidate order: read them in one walk
     // partner_average: i's forces are divided by its number of touching partners N_i.
     double share = 1.0;
     if constexpr (AVERAGE) {
@@ -411,7 +413,7 @@ void PairHertzMindlin::eval(int eflag, int vflag)
                                  psi_t[itype][jtype], friction[itype][jtype]);
       double history[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
       if (HISTORY) {
-        if (const double *old = contacts->find(i, tag[j]))
+        if (const double *old = contacts->find_from(i, tag[j], next_record))
           for (int k = 0; k < nvalues; k++) history[k] = old[k];
       }
       // PD points are material points without rotation: they neither spin (omega taken as zero,
@@ -473,16 +475,10 @@ void PairHertzMindlin::eval(int eflag, int vflag)
     if (DAMP && touched && !setup) contacts->add_last_force(i, update->ntimestep, F_sum, T_sum);
 
     // Replace i's records by the contacts it has now: ended contacts drop out.
-    if (HISTORY && !setup) {
-      const int n = static_cast<int>(new_partner.size());
-      contacts->ensure_width(n);
-      contacts->ncontact[i] = n;
-      for (int k = 0; k < n; k++) {
-        contacts->partner[i][k] = new_partner[k];
-        for (int m = 0; m < nvalues; m++) contacts->values[i][k * nvalues + m] = new_values[k * nvalues + m];
-      }
-    }
+    if (HISTORY && !setup)
+      contacts->rewrite(i, static_cast<int>(new_partner.size()), new_partner.data(), new_values.data());
   }
+  if (HISTORY && !setup) contacts->end_rewrite();
 }
 
 void PairHertzMindlin::coincident_centres(int i, int j)

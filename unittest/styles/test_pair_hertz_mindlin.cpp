@@ -614,6 +614,54 @@ TEST(PairHertzMindlin, RestartFileContinuesADampedContactBitForBit)
   EXPECT_GT(with_run0, 1e-13) << "a force recomputed at full-step velocities changed nothing: no check";
 }
 
+// read_restart sizes every atom's store by the one record size the file gives, which rank 0 writes:
+// it must be the largest record of any rank. Here all contacts are on rank 1 (a packed block of
+// 27 spheres at x > 0, each touching up to 6 others) and rank 0 holds a sphere that touches
+// nothing; a size from rank 0 alone would cut rank 1's records short when the file is read. On
+// one rank the same deck checks the plain case. Bound as in the test above: bitwise on one rank,
+// 1e-12 on two (observed bitwise too).
+TEST(PairHertzMindlin, RestartFileHoldsTheLargestContactRecordOfAnyRank)
+{
+  const std::string file = scratch_path("lopsided.restart");
+  const std::string deck = "processors * 1 1\n" + PDEM::test::contact_box("sphere", 0.05, 1) + fmt::format(R"(
+lattice sc 0.0099
+region block block 0.009 0.038 -0.0135 0.0135 -0.0135 0.0135 units box
+create_atoms 1 region block
+create_atoms 1 single -0.03 0 0 units box
+set group all diameter 0.01
+set group all density {}
+velocity all create 1e22 4321 dist gaussian loop geom units box
+pair_style pdem/hertz/mindlin
+pair_coeff * * E {} nu {} friction 0.4 rolling 0.05
+fix nve all nve/sphere
+compute pe all pe
+thermo_style custom step c_pe
+timestep 2e-8
+)",
+                                                                                         rho_steel, E_steel, nu_steel);
+  std::vector<double> straight, x0;
+  {
+    LammpsSession lmp;
+    lmp.run(deck + "run 0");
+    ASSERT_EQ(lmp.natoms(), 28);
+    x0 = lmp.gather("x", 3);
+    lmp.run("run 300\nwrite_restart " + file + "\nrun 300");
+    straight = keyed_state(lmp, x0);
+  }
+  auto continued = [&](const std::string &after_setup) {
+    LammpsSession lmp;
+    lmp.run("read_restart " + file + "\ncomm_modify vel yes\nfix nve all nve/sphere\nrun 0");
+    EXPECT_GT(lmp.thermo("pe"), 0.0) << "no contact at the restart point";
+    lmp.run(after_setup + "run 300");
+    return keyed_state(lmp, x0);
+  };
+  const double split = largest_difference(straight, continued(""));
+  if (LammpsSession::world_size() == 1) EXPECT_EQ(split, 0.0);
+  EXPECT_LE(split, 1e-12);
+  // Without the history the run differs visibly: the comparison can fail.
+  EXPECT_GT(largest_difference(straight, continued("unfix PDEM_CONTACTS\n")), 1e-9);
+}
+
 TEST(PairHertzMindlin, HybridImpactSplitByRestartContinuesTheRun)
 {
   const std::string files = scratch_path("hybrid.*.restart");
