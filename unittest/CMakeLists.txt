@@ -166,6 +166,16 @@ add_test(NAME profile_tool
 add_test(NAME tools_install
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/decks/tools_install.sh" "${PROJECT_SOURCE_DIR}" "${PDEM_TOOLS_PYTHON}")
 set_tests_properties(tools_install PROPERTIES TIMEOUT 300)
+# The stock wheel's plain `lmp` loads PDEM through the tools' lammps.plugins entry point (wheel
+# hosts only; skipped where the venv lacks the tools package).
+if(PDEM_HOST_KIND MATCHES "^stock wheel")
+  get_filename_component(pdem_venv_bin "${PDEM_PYTHON}" DIRECTORY)
+  get_filename_component(pdem_venv "${pdem_venv_bin}" DIRECTORY)
+  add_test(NAME wheel_entry_point
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/decks/wheel_entry_point.sh" "${PROJECT_SOURCE_DIR}" "${pdem_venv}"
+            "${PROJECT_BINARY_DIR}")
+  set_tests_properties(wheel_entry_point PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()
 add_test(NAME tools_package
   COMMAND "${PDEM_TOOLS_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test_tools_package.py")
 set_tests_properties(tools_package PROPERTIES TIMEOUT 120 ENVIRONMENT PDEM_BUILD_DIR=${PROJECT_BINARY_DIR})
