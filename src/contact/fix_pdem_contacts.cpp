@@ -46,9 +46,7 @@ void FixContacts::set_values_per_contact(int n)
   }
   pool.swap(restrided);
   nvalues = n;
-  int most = 0;
-  for (int i = 0; i < nlocal; i++) most = std::max(most, ncontact[i]);
-  update_maxexchange(most);
+  update_maxexchange(most_contacts_here());
 }
 
 void FixContacts::update_maxexchange(int most_contacts)
@@ -56,16 +54,35 @@ void FixContacts::update_maxexchange(int most_contacts)
   maxexchange = std::max(maxexchange, 1 + most_contacts * stride() + last_force_values());
 }
 
+int FixContacts::most_contacts_here() const
+{
+  int most = 0;
+  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, ncontact[i]);
+  return most;
+}
+
+// Comm sizes its exchange buffers by maxexchange when an exchange starts; an atom received from
+// one neighbour and passed on to the next (the second dimension of a brick) may carry a record
+// wider than any of this rank's: the bound is the widest record of any rank. Collective, on
+// re-neighbouring steps only.
+void FixContacts::pre_exchange()
+{
+  int most = most_contacts_here(), most_anywhere = 0;
+  MPI_Allreduce(&most, &most_anywhere, 1, MPI_INT, MPI_MAX, world);
+  update_maxexchange(most_anywhere);
+}
+
 void FixContacts::begin_rewrite()
 {
   next_pool.clear();
   next_first.assign(atom->nlocal, -1);
+  next_ncontact.resize(atom->nlocal);
 }
 
 void FixContacts::rewrite(int i, int n, const tagint *partners, const double *values)
 {
   next_first[i] = static_cast<bigint>(next_pool.size());
-  ncontact[i] = n;
+  next_ncontact[i] = n;
   for (int k = 0; k < n; k++) {
     next_pool.push_back(ubuf(partners[k]).d);
     next_pool.insert(next_pool.end(), values + k * nvalues, values + (k + 1) * nvalues);
@@ -81,6 +98,8 @@ void FixContacts::end_rewrite()
       const double *r = records_of(i);
       next_first[i] = static_cast<bigint>(next_pool.size());
       next_pool.insert(next_pool.end(), r, r + static_cast<size_t>(ncontact[i]) * stride());
+    } else {
+      ncontact[i] = next_ncontact[i];
     }
     first[i] = next_first[i];
     most = std::max(most, ncontact[i]);
@@ -99,10 +118,10 @@ void FixContacts::keep_last_force(bool keep)
     memory->destroy(last_force);
     last_force = nullptr;
   }
-  maxexchange = std::max(maxexchange, 1 + last_force_values());
+  update_maxexchange(most_contacts_here());
 }
 
-int FixContacts::setmask() { return LAMMPS_NS::FixConst::POST_RUN; }
+int FixContacts::setmask() { return LAMMPS_NS::FixConst::POST_RUN | LAMMPS_NS::FixConst::PRE_EXCHANGE; }
 
 void FixContacts::post_run() { profile::report(lmp, world); }
 
@@ -172,9 +191,7 @@ constexpr double restart_layout = restart_layout_tag(5, 2);
 void FixContacts::write_restart(FILE *fp)
 {
   // The second value was the width of per-atom arrays the records once had; readers ignore it.
-  int most = 0;
-  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, ncontact[i]);
-  const double state[4] = {restart_layout, (double) most, (double) nvalues, keeps_last_force() ? 1.0 : 0.0};
+  const double state[4] = {restart_layout, (double) most_contacts_here(), (double) nvalues, keeps_last_force() ? 1.0 : 0.0};
   write_global(fp, state, 4);
 }
 
@@ -196,8 +213,7 @@ int FixContacts::size_restart(int i) { return 2 + ncontact[i] * stride() + last_
 // 0 writes it): the largest record of any rank. LAMMPS calls this on every rank.
 int FixContacts::maxsize_restart()
 {
-  int most = 0, most_anywhere = 0;
-  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, ncontact[i]);
+  int most = most_contacts_here(), most_anywhere = 0;
   MPI_Allreduce(&most, &most_anywhere, 1, MPI_INT, MPI_MAX, world);
   return 2 + most_anywhere * stride() + last_force_values();
 }

@@ -65,8 +65,11 @@ class FixContacts : public FixPerAtomRecords {
   void rewrite(int i, int n, const LAMMPS_NS::tagint *partners, const double *values);
   void end_rewrite();
 
-  // No per-step work; at a run's end it prints the plugin's section timers when they are on.
+  // No per-step work; at re-neighbourings it bounds the exchange buffer by the widest record of any
+  // rank, at a run's end it prints the plugin's section timers when they are on.
   int setmask() override;
+  void pre_exchange() override;
+  void setup_pre_exchange() override { pre_exchange(); }
   void post_run() override;
 
   void grow_arrays(int) override;
@@ -112,10 +115,12 @@ class FixContacts : public FixPerAtomRecords {
   // Appends atom i's records (from buf, in the exchange layout) to the pool.
   int append(int i, const double *buf);
   void update_maxexchange(int most_contacts);
+  int most_contacts_here() const;    // the widest record of this rank's atoms
   int *ncontact = nullptr;                 // per atom
   LAMMPS_NS::bigint *first = nullptr;      // per atom: where its records start in the pool
   std::vector<double> pool, next_pool;     // the records; the pool being rewritten
   std::vector<LAMMPS_NS::bigint> next_first;    // per local atom during a rewrite, -1: not rewritten
+  std::vector<int> next_ncontact;               // per local atom during a rewrite
   double **last_force = nullptr;    // nmax x 7, or nullptr
   int last_force_values() const { return last_force ? 7 : 0; }
 };

@@ -768,6 +768,114 @@ run 0
   }
 }
 
+// Two PD points whose bond has broken, pressed together by D: the contact's energy, per-atom
+// energy and virial are Hertz's, counted once: each end evaluates the contact for itself and
+// tallies half, whether the other end is local or (on two ranks) a ghost. Analytic: W = 8/15 E* sqrt(R*) D^5/2 and the virial
+// pressure p_xx = r F / V_box with F = 4/3 E* sqrt(R*) D^3/2, r = 2 r_PD - D. Bound 1e-9 relative:
+// round-off of the sums.
+TEST(PairHertzMindlin, PdContactEnergyAndVirialAreCountedOnce)
+{
+  const double r = 0.0005, V = 8 * r * r * r, rho = 2200, E = 22.35e9, D = 1e-6, box = 0.02;
+  LammpsSession lmp;
+  lmp.run("processors * 1 1\n" + PDEM::test::contact_box("hybrid sphere peri", 0.5 * box, 1) + fmt::format(R"(
+create_atoms 1 single -{0} 0 0 units box
+create_atoms 1 single {0} 0 0 units box
+set type 1 diameter {1}
+set type 1 volume {2}
+set type 1 mass {3}
+pair_style hybrid/overlay pdem/pmb 0.0015 partial_volume no pdem/hertz/mindlin
+pair_coeff 1 1 pdem/pmb E {4} rho {5} s0 1e-4
+pair_coeff 1 1 pdem/hertz/mindlin E {4} nu 0.25 friction 0.3
+compute dmg all pdem/damage/atom
+compute eatom all pe/atom
+compute p all pressure NULL virial
+thermo_style custom step pe c_p[1] c_p[2]
+fix nve all nve
+run 0
+set atom 2 x {6}
+run 0
+set atom 1 x {7:.17g}
+set atom 2 x {8:.17g}
+run 0
+)",
+                                                                                         r * 1.01, 2 * r, V, rho * V, E, rho,
+                                                                                         r * 1.02, -(r - 0.5 * D), r - 0.5 * D));
+  ASSERT_EQ(lmp.gather("c_dmg", 1)[0], 1.0) << "the bond must have broken";
+  const double E_star = E / (2 * (1 - 0.0625)), R_star = 0.5 * r;
+  const double W = 8.0 / 15.0 * E_star * std::sqrt(R_star) * std::pow(D, 2.5);
+  const double F = 4.0 / 3.0 * E_star * std::sqrt(R_star) * std::pow(D, 1.5);
+  EXPECT_NEAR(lmp.thermo("pe"), W, 1e-9 * W);
+  const auto eatom = lmp.gather("c_eatom", 1);
+  EXPECT_NEAR(eatom[0], 0.5 * W, 1e-9 * W);
+  EXPECT_NEAR(eatom[1], 0.5 * W, 1e-9 * W);
+  const double pxx = (2 * r - D) * F / (box * box * box);
+  EXPECT_NEAR(lmp.global_compute("p", 0), pxx, 1e-9 * pxx);
+  EXPECT_NEAR(lmp.global_compute("p", 1), 0.0, 1e-9 * pxx);
+  const auto f = lmp.gather("f", 3);
+  EXPECT_NEAR(f[0], -F, 1e-9 * F);
+  EXPECT_EQ(f[3], -f[0]) << "the two ends' forces are opposite to the bit";
+}
+
+// Crushed glass: 125 PD points with no bonds (the horizon below the spacing: free PD particles, as
+// fragments are), squeezed towards their centre, touch with friction. Sorting moves atoms to other
+// slots, and each atom's springs (fix PDEM/CONTACTS keeps them in one pool, an offset per atom)
+// must move with it: sorting and re-neighbouring at every step must give the run without sorting,
+// to round-off (1e-9, in metres, m/s and rad/s, as in OneAndTwoRanksAgree; observed: bitwise).
+// Without the springs (the history fix deleted half-way, so that every contact restarts from a
+// relaxed spring) the run differs by far more: the check can fail.
+TEST(PairHertzMindlin, PdContactsKeepTheirSpringsWhenAtomsAreSorted)
+{
+  const double dx = 0.001, rho = 2200, E = 22.35e9;
+  const std::string deck = PDEM::test::contact_box("hybrid sphere peri", 0.01, 1) + fmt::format(R"(
+lattice sc {0}
+region block block 0 4 0 4 0 4
+create_atoms 1 region block
+set type 1 diameter {0}
+set type 1 volume {1}
+set type 1 mass {2}
+pair_style hybrid/overlay pdem/pmb {3} partial_volume no pdem/hertz/mindlin
+pair_coeff 1 1 pdem/pmb E {4} rho {5} s0 5e-4
+pair_coeff 1 1 pdem/hertz/mindlin E {4} nu 0.25 friction 0.3
+variable vx atom -200*(x-0.0015)
+variable vy atom -150*(y-0.0015)
+variable vz atom -100*(z-0.0015)
+velocity all set v_vx v_vy v_vz units box
+velocity all create 1e14 99 dist gaussian loop geom units box sum yes
+compute pe all pair pdem/hertz/mindlin
+thermo_style custom step c_pe
+neighbor 0.0001 bin
+fix nve all nve
+timestep 2e-9
+run 0
+)",
+                                                                                           dx, dx * dx * dx, rho * dx * dx * dx,
+                                                                                           0.51 * dx, E, rho);
+  std::vector<double> x0;
+  auto state_after = [&](const std::string &settings, bool drop_springs = false) {
+    LammpsSession lmp;
+    lmp.run(deck);
+    if (x0.empty()) x0 = lmp.gather("x", 3);
+    lmp.run(settings);
+    double most_pe = 0.0;
+    for (int chunk = 0; chunk < 10; chunk++) {
+      lmp.run("run 60");
+      most_pe = std::max(most_pe, lmp.global_compute("pe"));
+      if (drop_springs && chunk == 4) lmp.run("unfix PDEM_CONTACTS");
+    }
+    EXPECT_GT(most_pe, 0.0) << "no contacts: the test would prove nothing";
+    return keyed_state(lmp, x0);
+  };
+  const auto plain = state_after("neigh_modify every 1000 delay 0 check no\natom_modify sort 0 0");
+  const auto sorted = state_after("neigh_modify every 1 delay 0 check no\natom_modify sort 1 0.0005");
+  const double sort_spread = largest_difference(plain, sorted);
+  const double no_springs =
+      largest_difference(plain, state_after("neigh_modify every 1000 delay 0 check no\natom_modify sort 0 0", true));
+  if (LammpsSession::world_rank() == 0)
+    std::printf("crushed PD points: sorted vs not %.3e, without springs %.3e\n", sort_spread, no_springs);
+  EXPECT_LE(sort_spread, 1e-9);
+  EXPECT_GT(no_springs, 1e-7) << "the springs changed nothing: no check";
+}
+
 // A bond that breaks during a run makes its pair a contact candidate in that run (the style keeps
 // only unbonded pairs between re-neighbourings and adds a pair when its bond breaks). Point B flies
 // off bonded point A at v, the bond (s0 = 1e-5) breaks after 10 nm, a reflecting wall 10 um out
