@@ -155,6 +155,8 @@ CASES = [
     ("damage: threshold 1", PD + PMB + "fix d all pdem/damage 10 out.h5 threshold 1\n", "in [0,1)"),
     ("damage: bad field", PD + PMB + "fix d all pdem/damage 10 out.h5 fields stress\n", "must be c_ID, f_ID or v_name"),
     ("damage: N overflows", PD + PMB + "fix d all pdem/damage 99999999999 out.h5\n", "must be a positive integer"),
+    ("damage: compress level 12", PD + PMB + "fix d all pdem/damage 10 out.h5 compress 12\n",
+     "keyword compress expects a deflate level 0-9"),
     ("damage: column overflows", PD + PMB + "fix d all pdem/damage 10 out.h5 fields c_s[99999999999]\n",
      "is too large"),
     ("damage: unknown compute", PD + PMB + "pair_coeff 2 2 E 1e9 rho 2200 s0 1e-3\nfix d all pdem/damage 10 out.h5 fields c_nope\nrun 0\n",

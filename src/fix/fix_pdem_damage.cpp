@@ -80,10 +80,12 @@ std::string group_name(bigint step) { return fmt::format("step_{:012d}", step); 
 constexpr int base_values = 1 + 1 + 3 + 3 + 3 + 3 + 1 + 1 + 1;    // id, type, x0, x, u, v, damage, mass, volume
 
 // Writes an n x cols dataset of doubles or 64-bit integers (one-dimensional when cols is 1, unless
-// two_d), chunked and compressed; integers byte-shuffled first, which lets deflate take the runs of
-// zero high bytes (HDF5 needs a non-empty chunk, so an empty snapshot is written contiguous).
+// two_d), chunked and, at a deflate level above 0, compressed; integers byte-shuffled first, which
+// lets deflate take the runs of zero high bytes (HDF5 needs a non-empty chunk, so an empty snapshot
+// is written contiguous).
 template <class T>
-void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hsize_t cols, bool two_d = false)
+void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hsize_t cols, int deflate_level,
+                   bool two_d = false)
 {
   const hid_t type = std::is_same<T, double>::value ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG;
   const hsize_t n = data.size() / cols;
@@ -94,8 +96,10 @@ void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hs
   if (n > 0) {
     const hsize_t chunk[2] = {std::min<hsize_t>(n, 65536), cols};
     H5Pset_chunk(props, rank, chunk);
-    if (!std::is_same<T, double>::value) H5Pset_shuffle(props);
-    H5Pset_deflate(props, 4);
+    if (deflate_level > 0) {
+      if (!std::is_same<T, double>::value) H5Pset_shuffle(props);
+      H5Pset_deflate(props, static_cast<unsigned>(deflate_level));
+    }
   }
   hid_t set = H5Dcreate2(group, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT);
   if (n > 0) H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
@@ -106,7 +110,7 @@ void write_dataset(hid_t group, const char *name, const std::vector<T> &data, hs
 
 bool is_keyword(const std::string &word)
 {
-  return word == "threshold" || word == "fields" || word == "globals" || word == "last";
+  return word == "threshold" || word == "fields" || word == "globals" || word == "last" || word == "compress";
 }
 
 template <class T> void write_attribute(hid_t group, const char *name, hid_t type, T value)
@@ -125,7 +129,7 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
 {
   if (narg < 5)
     error->all(FLERR, "Illegal fix pdem/damage command: expected 'fix ID group pdem/damage N file.h5 "
-                      "[threshold phi] [last yes|no] [fields c_ID v_name f_ID[k] ...] [globals c_ID[k] v_name ...]'");
+                      "[threshold phi] [last yes|no] [compress 0-9] [fields c_ID v_name f_ID[k] ...] [globals c_ID[k] v_name ...]'");
   nevery = positive_int(arg[3]);
   if (nevery < 1)
     error->all(FLERR, "fix {}: N (every how many steps) must be a positive integer, got '{}'", style, arg[3]);
@@ -142,6 +146,12 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       threshold = text_to_double(arg[++iarg]);
       if (!(threshold >= 0.0 && threshold < 1.0))
         error->all(FLERR, "fix {}: keyword threshold expects a damage value in [0,1), got {}", style, threshold);
+    } else if (key == "compress") {
+      if (iarg + 1 >= narg || !utils::is_integer(arg[iarg + 1]))
+        error->all(FLERR, "fix {}: keyword compress expects a deflate level 0-9 (0: none)", style);
+      deflate_level = utils::inumeric(FLERR, arg[++iarg], false, lmp);
+      if (deflate_level < 0 || deflate_level > 9)
+        error->all(FLERR, "fix {}: keyword compress expects a deflate level 0-9 (0: none), got {}", style, deflate_level);
     } else if (key == "last") {
       last_snapshot = ArgReader{error, lmp, std::string("fix ") + style}.yes_no(narg, arg, iarg);
       iarg++;
@@ -168,7 +178,7 @@ FixDamageOutput::FixDamageOutput(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       if (iarg == first) error->all(FLERR, "fix {}: keyword {} needs at least one name", style, key);
       iarg--;
     } else {
-      error->all(FLERR, "fix {}: unknown keyword '{}' (known: threshold last fields globals)", style, key);
+      error->all(FLERR, "fix {}: unknown keyword '{}' (known: threshold last compress fields globals)", style, key);
     }
   }
   if (!atom->vfrac_flag)
@@ -426,21 +436,21 @@ void FixDamageOutput::write_snapshot()
   write_attribute<double>(group, "time", H5T_NATIVE_DOUBLE, time);
   for (size_t k = 0; k < globals.size(); k++)
     write_attribute<double>(group, globals[k].label.c_str(), H5T_NATIVE_DOUBLE, global_values[k]);
-  write_dataset(group, "id", ids, 1);
-  write_dataset(group, "type", types, 1);
-  write_dataset(group, "x0", x0s, 3);
-  write_dataset(group, "x", xs, 3);
-  write_dataset(group, "u", us, 3);
-  write_dataset(group, "v", vs, 3);
-  write_dataset(group, "damage", damage, 1);
-  write_dataset(group, "mass", mass, 1);
-  write_dataset(group, "volume", volume, 1);
+  write_dataset(group, "id", ids, 1, deflate_level);
+  write_dataset(group, "type", types, 1, deflate_level);
+  write_dataset(group, "x0", x0s, 3, deflate_level);
+  write_dataset(group, "x", xs, 3, deflate_level);
+  write_dataset(group, "u", us, 3, deflate_level);
+  write_dataset(group, "v", vs, 3, deflate_level);
+  write_dataset(group, "damage", damage, 1, deflate_level);
+  write_dataset(group, "mass", mass, 1, deflate_level);
+  write_dataset(group, "volume", volume, 1, deflate_level);
   // The point cloud's cells, one vertex each (n x 1): readers that take an XDMF topology only with
   // its connectivity (meshio) need them; ParaView does not.
   std::vector<long long> vertices(n);
   std::iota(vertices.begin(), vertices.end(), 0LL);
-  write_dataset(group, "vertex", vertices, 1, true);
-  for (int f = 0; f < nfields; f++) write_dataset(group, fields[f].label.c_str(), extras[f], 1);
+  write_dataset(group, "vertex", vertices, 1, deflate_level, true);
+  for (int f = 0; f < nfields; f++) write_dataset(group, fields[f].label.c_str(), extras[f], 1, deflate_level);
   H5Gclose(group);
   // Flushed and closed at every snapshot: a killed run keeps everything written so far.
   H5Fflush(h5, H5F_SCOPE_GLOBAL);

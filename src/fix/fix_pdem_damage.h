@@ -31,6 +31,9 @@ class FixDamageOutput : public LAMMPS_NS::Fix {
   std::string file, xdmf_file;
   double threshold = -1.0;    // write only points with damage > threshold (< 0: all)
   bool last_snapshot = false; // also write the last step of every run
+  // Deflate level of the datasets (0: none). Level 1 packs these doubles as well as 4 within 1%, in
+  // three quarters of the time, which rank 0 spends while the other ranks wait (doc/performance.md 7.4).
+  int deflate_level = 1;
   std::vector<Field> fields;
   std::vector<Field> globals;    // global values, written as attributes of each snapshot
   int x0_index = -1;          // per-atom custom array "pdem_x0" (reference positions)

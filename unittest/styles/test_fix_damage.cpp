@@ -256,6 +256,67 @@ TEST(FixDamage, OutputIsTheSameWriterUnderItsOwnName)
   EXPECT_GT(*std::max_element(damage[1].begin(), damage[1].end()), 0.0) << "the punch breaks bonds by step 100";
 }
 
+// The deflate level changes how the datasets are stored, never what they hold: files written at
+// levels 0, 1 (the default) and 9 give equal datasets; level 0 stores them without a filter, the
+// others with deflate at that level (read back from each dataset's creation properties).
+TEST(FixDamage, CompressionLevelChangesStorageNotContent)
+{
+  const std::vector<std::string> levels = {"0", "", "9"};    // "": the default
+  std::vector<std::string> files;
+  {
+    LammpsSession lmp;
+    std::string fixes;
+    for (size_t k = 0; k < levels.size(); k++) {
+      files.push_back(scratch_path("level" + std::to_string(k) + ".h5"));
+      fixes += fmt::format("fix out{} all pdem/damage 100 {}{}\n", k, files[k],
+                           levels[k].empty() ? "" : " compress " + levels[k]);
+    }
+    lmp.run(punched_block(fixes));
+    lmp.run("run 100");
+  }
+  PDEM::test::expect_errors(punched_block(""), {
+      {"fix out all pdem/damage 10 x.h5 compress 10", "keyword compress expects a deflate level 0-9 (0: none), got 10"},
+      {"fix out all pdem/damage 10 x.h5 compress fast", "keyword compress expects a deflate level 0-9"},
+      {"fix out all pdem/damage 10 x.h5 compress", "keyword compress expects a deflate level 0-9"}});
+  if (PDEM::test::LammpsSession::world_rank() != 0) return;
+  // (filters, deflate level) of a dataset: level -1 without deflate.
+  auto storage = [](hid_t file, const char *path) {
+    hid_t set = H5Dopen2(file, path, H5P_DEFAULT);
+    hid_t props = H5Dget_create_plist(set);
+    const int nfilters = H5Pget_nfilters(props);
+    int level = -1;
+    for (int f = 0; f < nfilters; f++) {
+      unsigned flags = 0, values[4] = {0, 0, 0, 0};
+      size_t nvalues = 4;
+      if (H5Pget_filter2(props, static_cast<unsigned>(f), &flags, &nvalues, values, 0, nullptr, nullptr) ==
+          H5Z_FILTER_DEFLATE)
+        level = static_cast<int>(values[0]);
+    }
+    H5Pclose(props);
+    H5Dclose(set);
+    return std::make_pair(nfilters, level);
+  };
+  const int expected_level[3] = {-1, 1, 9};
+  std::vector<double> x[3], id[3];
+  for (int k = 0; k < 3; k++) {
+    hid_t file = H5Fopen(files[k].c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    x[k] = read_dataset(file, "/step_000000000100/x");
+    id[k] = read_dataset(file, "/step_000000000100/id", H5T_NATIVE_LLONG);
+    const auto [nfilters, level] = storage(file, "/step_000000000100/x");
+    EXPECT_EQ(level, expected_level[k]) << files[k];
+    if (k == 0) EXPECT_EQ(nfilters, 0) << "level 0: no filter at all";
+    const auto [id_filters, id_level] = storage(file, "/step_000000000100/id");
+    EXPECT_EQ(id_filters, k == 0 ? 0 : 2) << "integers: shuffle and deflate, or nothing";
+    EXPECT_EQ(id_level, expected_level[k]);
+    H5Fclose(file);
+  }
+  ASSERT_FALSE(x[0].empty());
+  for (int k = 1; k < 3; k++) {
+    EXPECT_EQ(x[k], x[0]);
+    EXPECT_EQ(id[k], id[0]);
+  }
+}
+
 // Global values named by `globals` are written as attributes of every snapshot: an equal-style
 // variable of the step (known exactly), a compute's scalar and a compute's vector element (equal
 // to what thermo reports at that step, bit for bit), also when `fields` comes first.
