@@ -79,16 +79,6 @@ void FixContacts::begin_rewrite()
   next_ncontact.resize(atom->nlocal);
 }
 
-void FixContacts::rewrite(int i, int n, const tagint *partners, const double *values)
-{
-  next_first[i] = static_cast<bigint>(next_pool.size());
-  next_ncontact[i] = n;
-  for (int k = 0; k < n; k++) {
-    next_pool.push_back(ubuf(partners[k]).d);
-    next_pool.insert(next_pool.end(), values + k * nvalues, values + (k + 1) * nvalues);
-  }
-}
-
 void FixContacts::end_rewrite()
 {
   const int nlocal = atom->nlocal;

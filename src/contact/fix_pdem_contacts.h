@@ -29,18 +29,11 @@ class FixContacts : public FixPerAtomRecords {
   void set_values_per_contact(int n);
   int values_per_contact() const { return nvalues; }
 
-  // History of atom i with partner `tag`, or nullptr.
-  double *find(int i, LAMMPS_NS::tagint tag)
-  {
-    double *r = records_of(i);
-    for (int k = 0; k < ncontact[i]; k++, r += stride())
-      if (partner_of(r) == tag) return r + 1;
-    return nullptr;
-  }
-  // The same, for partners asked in the order of i's records (the pair style writes them in the
-  // order of its candidate list, which lasts until the next re-neighbouring): `next` is the record
-  // after the last one found, so that a walk through the candidates reads each record once instead
-  // of searching i's records for every partner; a partner elsewhere is searched for.
+  // History of atom i with partner `tag`, or nullptr, for partners asked in the order of i's
+  // records (the pair style writes them in the order of its candidate list, which lasts until the
+  // next re-neighbouring): `next` is the record after the last one found, so that a walk through
+  // the candidates reads each record once instead of searching i's records for every partner; a
+  // partner elsewhere is searched for.
   double *find_from(int i, LAMMPS_NS::tagint tag, int &next)
   {
     double *r = records_of(i);
@@ -52,17 +45,23 @@ class FixContacts : public FixPerAtomRecords {
       }
     return nullptr;
   }
-  // Number of contacts atom i has on record.
-  int contacts_of(int i) const { return ncontact[i]; }
-  // Partner ID and values of atom i's contact k (tests, diagnostics).
-  LAMMPS_NS::tagint partner_of(int i, int k) { return partner_of(records_of(i) + k * stride()); }
-  const double *values_of(int i, int k) { return records_of(i) + k * stride() + 1; }
 
-  // The per-step rewrite: between begin_rewrite() and end_rewrite(), rewrite(i, ...) gives local
-  // atom i its records anew (n partners, n * values_per_contact() values); atoms not rewritten
-  // keep theirs. Records read in between (find, find_from) are the old ones.
+  // The per-step rewrite: between begin_rewrite() and end_rewrite(), start_records(i) gives local
+  // atom i an empty record anew and add_record(i, ...) appends a contact to it (the partner and
+  // values_per_contact() values), straight into the pool being written; atoms not started keep
+  // theirs. Records read in between (find_from) are the old ones.
   void begin_rewrite();
-  void rewrite(int i, int n, const LAMMPS_NS::tagint *partners, const double *values);
+  void start_records(int i)
+  {
+    next_first[i] = static_cast<LAMMPS_NS::bigint>(next_pool.size());
+    next_ncontact[i] = 0;
+  }
+  void add_record(int i, LAMMPS_NS::tagint partner, const double *values)
+  {
+    next_pool.push_back(LAMMPS_NS::ubuf(partner).d);
+    next_pool.insert(next_pool.end(), values, values + nvalues);
+    next_ncontact[i]++;
+  }
   void end_rewrite();
 
   // No per-step work; at re-neighbourings it bounds the exchange buffer by the widest record of any

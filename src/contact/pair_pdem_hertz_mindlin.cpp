@@ -370,8 +370,6 @@ void PairHertzMindlin::eval(int eflag, int vflag)
   const bool record_sphere_force = want_sphere_force;
   static constexpr double no_spin[3] = {0.0, 0.0, 0.0};
 
-  std::vector<tagint> new_partner;
-  std::vector<double> new_values;
   if (HISTORY && !setup) contacts->begin_rewrite();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -379,8 +377,8 @@ void PairHertzMindlin::eval(int eflag, int vflag)
     const int *jlist;
     int jnum;
     candidates_of(ii, i, jlist, jnum);
-    new_partner.clear();
-    new_values.clear();
+    // i's records are written anew: the contacts it has now (ended contacts drop out).
+    if (HISTORY && !setup) contacts->start_records(i);
     // This pair's force and torque on i, in the order they are added to f and torque (DAMP: kept).
     double F_sum[3] = {0.0, 0.0, 0.0}, T_sum[3] = {0.0, 0.0, 0.0};
     bool touched = false;
@@ -447,10 +445,7 @@ void PairHertzMindlin::eval(int eflag, int vflag)
         if (DAMP && takes_torque)
           for (int k = 0; k < 3; k++) T_sum[k] += share * M[k];
       }
-      if (HISTORY && !setup) {
-        new_partner.push_back(tag[j]);
-        new_values.insert(new_values.end(), history, history + nvalues);
-      }
+      if (HISTORY && !setup) contacts->add_record(i, tag[j], history);
       if (eflag || vflag) {
         // Each contact is evaluated from both sides: each side tallies half (of the force it applies).
         if (eflag) {
@@ -473,10 +468,6 @@ void PairHertzMindlin::eval(int eflag, int vflag)
     }
 
     if (DAMP && touched && !setup) contacts->add_last_force(i, update->ntimestep, F_sum, T_sum);
-
-    // Replace i's records by the contacts it has now: ended contacts drop out.
-    if (HISTORY && !setup)
-      contacts->rewrite(i, static_cast<int>(new_partner.size()), new_partner.data(), new_values.data());
   }
   if (HISTORY && !setup) contacts->end_rewrite();
 }
