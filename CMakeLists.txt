@@ -52,8 +52,10 @@ target_compile_options(pdem_rows PRIVATE -Wall -Wextra -Wno-unused-parameter
 set(PDEM_STYLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/pd/fix_pdem_bonds.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_families.cpp
-  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_list.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/bonded_pair.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/bonded_pair_families.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/bonded_pair_list.cpp
+  ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_lps.cpp
   ${PROJECT_SOURCE_DIR}/src/pd/pair_pdem_pmb_rows.cpp
   ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_damage_atom.cpp
   ${PROJECT_SOURCE_DIR}/src/analysis/compute_pdem_fields_atom.cpp

@@ -35,35 +35,20 @@ namespace PDEM {
 
 namespace {
 constexpr double unbounded = std::numeric_limits<double>::infinity();
-// Masses and volumes come from decks with a handful of digits; tolerate that, not a factor.
-constexpr double mass_tolerance = 1.0e-6;
 }    // namespace
 
-PairPMB::PairPMB(LAMMPS *lmp) : Pair(lmp)
+PairPMB::PairPMB(LAMMPS *lmp) : BondedPair(lmp)
 {
-  single_enable = 0;
-  restartinfo = 1;
-  one_coeff = 0;
-  manybody_flag = 1;              // a bond's force is not a function of the pair distance alone
-  no_virial_fdotr_compute = 1;    // ghost forces are not used, so f.r over ghosts is wrong
-  centroidstressflag = CENTROID_SAME;
   // compute pair pdem/pmb: c_ID[1] = bonds evaluated in lattice rows (summed over ranks).
   nextra = 2;    // compute pair: bonds in lattice rows, and of those the ones in single precision
   pvector = new double[nextra];
   pvector[0] = pvector[1] = 0.0;
-  register_model(lmp);    // a second bonded style is refused in init_style()
 }
 
 PairPMB::~PairPMB()
 {
   delete[] pvector;
-  // The bond storage outlives this style (it keeps the families for a later pair style).
-  if (auto *storage = FixBonds::find(modify))
-    storage->listed_state_saver = nullptr;
   if (allocated) {
-    memory->destroy(setflag);
-    memory->destroy(cutsq);
-    memory->destroy(density);
     memory->destroy(youngs_in);
     memory->destroy(crit_stretch_in);
     memory->destroy(fracture_energy_in);
@@ -74,17 +59,12 @@ PairPMB::~PairPMB()
     memory->destroy(crit_stretch);
     memory->destroy(yield_stretch);
   }
-  // The storage fix may already be gone (plugin unload, `unfix`); never touch a stale pointer.
-  if (modify && modify->get_fix_by_id(FixBonds::fix_id)) modify->delete_fix(FixBonds::fix_id);
 }
 
 void PairPMB::allocate()
 {
-  allocated = 1;
+  allocate_types();
   const int n = atom->ntypes + 1;
-  memory->create(setflag, n, n, "pair:setflag");
-  memory->create(cutsq, n, n, "pair:cutsq");
-  memory->create(density, n, "pair:density");
   memory->create(youngs_in, n, n, "pair:youngs_in");
   memory->create(crit_stretch_in, n, n, "pair:crit_stretch_in");
   memory->create(fracture_energy_in, n, n, "pair:fracture_energy_in");
@@ -95,9 +75,7 @@ void PairPMB::allocate()
   memory->create(crit_stretch, n, n, "pair:crit_stretch");
   memory->create(yield_stretch, n, n, "pair:yield_stretch");
   for (int i = 0; i < n; i++) {
-    density[i] = not_given;
     for (int j = 0; j < n; j++) {
-      setflag[i][j] = 0;
       youngs_in[i][j] = crit_stretch_in[i][j] = fracture_energy_in[i][j] = yield_in[i][j] = not_given;
       alpha_in[i][j] = not_given;
       micromodulus[i][j] = crit_stretch[i][j] = alpha[i][j] = 0.0;
@@ -123,11 +101,8 @@ void PairPMB::settings(int narg, char **arg)
   lattice_rows = true;
   mixed_precision = false;
   for (int iarg = 1; iarg < narg; iarg += 2) {
-    if (strcmp(arg[iarg], "partial_volume") == 0)
-      partial_volume = args.yes_no(narg, arg, iarg);
-    else if (strcmp(arg[iarg], "surface_correction") == 0)
-      surface_correction = args.yes_no(narg, arg, iarg);
-    else if (strcmp(arg[iarg], "lattice_rows") == 0)
+    if (bonded_keyword(args, narg, arg, iarg)) continue;
+    if (strcmp(arg[iarg], "lattice_rows") == 0)
       lattice_rows = args.yes_no(narg, arg, iarg);
     else if (strcmp(arg[iarg], "precision") == 0) {
       if (iarg + 1 >= narg) error->all(FLERR, "pair_style pdem/pmb: keyword precision needs a value (double or mixed)");
@@ -265,13 +240,7 @@ double PairPMB::init_one(int i, int j)
 
 void PairPMB::init_style()
 {
-  if (!atom->rmass_flag || !atom->vfrac_flag)
-    error->all(FLERR, "Pair style pdem/pmb needs per-atom mass and volume: use 'atom_style peri' or "
-                      "'atom_style hybrid sphere peri'");
-  if (atom->map_style == Atom::MAP_NONE)
-    error->all(FLERR, "Pair style pdem/pmb needs an atom map: add 'atom_modify map array' before the box is "
-                      "created");
-
+  check_bonded_setup();
   if (mixed_precision && !atom->x0)
     error->all(FLERR, "pair_style pdem/pmb: keyword precision mixed needs reference positions x0: use "
                       "'atom_style peri' or 'atom_style hybrid sphere peri'");
@@ -283,16 +252,6 @@ void PairPMB::init_style()
                             "avx512; ignored (row loop {})",
                      name, row_isa_name(best_row_isa()));
 
-  if (utils::strmatch(update->integrate_style, "^respa"))
-    error->all(FLERR, "Pair style pdem/pmb does not support run_style respa: use run_style verlet");
-  if (domain->dimension != 3)
-    error->all(FLERR, "Pair style pdem/pmb is three-dimensional (micromodulus 12 E / (pi delta^4), families "
-                      "in a sphere): 'dimension 2' is not supported");
-  // A second bonded style (two sub-styles of one hybrid) would share the one bond storage fix.
-  if (BondedModel *model = register_model(lmp); model != this)
-    error->all(FLERR, "Pair style pdem/pmb may be used once per simulation, and not beside another bonded PD "
-                      "style ({}): give all PD types to one sub-style (an interface between types I J is a "
-                      "pair_coeff I J line)", model->style_name());
   any_plastic = false;
   any_alpha = false;
   max_crit_stretch = 0.0;
@@ -306,13 +265,7 @@ void PairPMB::init_style()
         max_crit_stretch = std::max(max_crit_stretch, crit_stretch[i][j]);
       }
 
-  bonds = FixBonds::find(modify);
-  if (!bonds && families_built)
-    error->all(FLERR, "Pair pdem/pmb: its bond storage fix {} was deleted (unfix or plugin unload); the bond "
-                      "families and their broken bonds are lost and cannot be rebuilt. Define the pair style "
-                      "anew to start from the current configuration", FixBonds::fix_id);
-  if (!bonds) bonds = dynamic_cast<FixBonds *>(modify->add_fix(std::string(FixBonds::fix_id) + " all PDEM/BONDS"));
-  if (!bonds) error->all(FLERR, "Pair style pdem/pmb could not create its bond storage fix {}", FixBonds::fix_id);
+  find_bond_storage();
   // The law's state in the family storage: the permanent set of plastic bonds, and alpha's raise.
   plastic_column = any_plastic ? bonds->bond_column("plastic_set", 0.0) : -1;
   raise_column = any_alpha ? bonds->point_column("raise_used", HUGE_VAL) : -1;
@@ -328,60 +281,7 @@ void PairPMB::init_style()
       last_eval_x.assign(atom->x[0], atom->x[0] + 3 * atom->nlocal);
     }
   };
-
-  // Ghosts must reach every partner of a local point until the next reneighbouring: the longest
-  // intact bond plus the skin (each of two atoms may move skin/2 before a rebuild is forced). The
-  // longest intact bond is followed to a stretch of at most reach_stretch_limit: an "unbreakable"
-  // s0 (1e10) would ask for ghosts from the whole universe, and a bond stretched to twice its
-  // length has long left the elastic solid; one that grows beyond the ghosts stops the run with
-  // an error naming it (resolve_missing_partners()).
-  constexpr double reach_stretch_limit = 1.0;
-  // The reach takes the largest PD spacing V^(1/3): a DEM sphere given PD coefficients by a
-  // wildcard (pair_coeff * *) would bring its own volume in and stretch the ghosts over the box;
-  // its mass against rho V names the atom first.
-  check_masses();
-  const double family_reach = horizon + (partial_volume ? 0.5 * lattice_spacing_max() : 0.0);
-  const double ghost_cut = family_reach * (1.0 + std::min(max_crit_stretch, reach_stretch_limit)) + neighbor->skin;
-  const double box = std::max({domain->xprd, domain->yprd, domain->zprd});
-  // A few points closer than the horizon (the tests' bonds) are fine; a cutoff of a hundred boxes
-  // is a horizon given in the wrong units, and LAMMPS's ghost exchange over it would not end.
-  if (!(ghost_cut <= 100.0 * box))
-    error->all(FLERR, "Pair pdem/pmb: the horizon {} gives a ghost cutoff of {:.6g}, more than 100 times the box "
-                      "({:.6g}): the ghost exchange would not end; the horizon is a few lattice spacings (e.g. "
-                      "3 dx)",
-               horizon, ghost_cut, box);
-  if (comm->cutghostuser < ghost_cut) {
-    comm->cutghostuser = ghost_cut;
-    if (comm->me == 0)
-      utils::logmesg(lmp, "pair pdem/pmb: ghost cutoff set to {:.6g} (horizon {:.6g} + bond reach + skin)\n",
-                     ghost_cut, horizon);
-  }
-}
-
-void PairPMB::setup()
-{
-  // (masses were checked in init_style(), which every run calls just before)
-  if (!bonds->built) build_families();
-  families_built = true;
-  list_stale = true;
-}
-
-void PairPMB::check_masses()
-{
-  const int *type = atom->type;
-  const double *rmass = atom->rmass, *vfrac = atom->vfrac;
-  for (int i = 0; i < atom->nlocal; i++) {
-    const int t = type[i];
-    if (!setflag[t][t]) continue;
-    if (!(vfrac[i] > 0.0))
-      error->one(FLERR, "Pair pdem/pmb: atom {} of type {} has volume {}; set PD point volumes with "
-                        "'set type {} volume <V>'", atom->tag[i], t, vfrac[i], t);
-    const double expected = density[t] * vfrac[i];
-    if (std::fabs(rmass[i] - expected) > mass_tolerance * expected)
-      error->one(FLERR, "Pair pdem/pmb: atom {} of type {} has mass {} but rho*volume = {}*{} = {}; PD points "
-                        "carry real masses: use 'set type {} mass {}' (set density would give a sphere's mass)",
-                 atom->tag[i], t, rmass[i], density[t], vfrac[i], expected, t, expected);
-  }
+  set_ghost_cutoff();
 }
 
 // TALLY: what the step asks for besides forces.
@@ -586,21 +486,7 @@ void PairPMB::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   if (!bonds || !bonds->built)
     error->all(FLERR, "Pair pdem/pmb: bond families are missing (the storage fix {} was removed)", FixBonds::fix_id);
-  if (surface_correction && (list_stale || neighbor->ago == 0)) exchange_surface_factors();
-  const bool list_may_change = list_stale || neighbor->ago == 0;    // the same on every rank
-  bool refreshed = false;
-  if (!list_stale && neighbor->ago == 0) {
-    profile::Scope timer(profile::pmb_ghosts);
-    refreshed = refresh_ghost_partners();
-  }
-  if (list_may_change) {
-    profile::Scope timer(profile::pmb_relist);
-    if (!refreshed) compile_bond_list();
-    else rest_copies_stale = true;    // ghost partners re-resolved in the list
-    resolve_missing_partners();
-    if (mixed_precision) recentre_rows();    // after: points that lost their last partners count as broken
-    bonds->breaks_since_look.clear();    // local indices may have changed; contacts rebuild their list
-  }
+  update_bond_list();
 
   if (update->setupflag && update->whichflag == 1) warn_if_step_unstable();    // a run, not minimize
   if (any_alpha && update->setupflag) raises_for_setup();
@@ -653,61 +539,6 @@ void PairPMB::for_each_intact_bond(const std::function<void(const BondView &)> &
       view.force_per_length = laws::bond_force_per_length(bond.stiffness_length * bond.inv_ref_length, s, r);
       visit(view);
     }
-}
-
-// A fixed time step above the PD stability limit makes a body shatter by itself before anything
-// touches it: warned once per simulation, at the set-up of a run in which no fix pdem/adapt with
-// its pd criterion keeps the step below the limit. Collective.
-void PairPMB::warn_if_step_unstable()
-{
-  if (adaptive_step_limits(modify, "pd")) return;
-  const double limit = stable_time_step();
-  if (update->dt > absurd_step_factor * limit)
-    error->all(FLERR, "pair pdem/pmb: timestep {:.6g} is more than {:.0f} times the PD stability limit {:.6g}: the "
-                      "first steps would end in non-numeric coordinates. Use a timestep of at most {:.3g} (0.8 of the "
-                      "limit) or fix pdem/adapt",
-               update->dt, absurd_step_factor, limit, 0.8 * limit);
-  if (warned_unstable_step || !(update->dt > limit)) return;
-  warned_unstable_step = true;
-  if (comm->me == 0)
-    error->warning(FLERR, "pair pdem/pmb: timestep {:.6g} is above the PD stability limit {:.6g} (Silling-Askari, "
-                          "the stiffest point's bonds): the bodies will break up by themselves. Use a timestep of "
-                          "at most {:.3g} (0.8 of the limit) or fix pdem/adapt",
-                   update->dt, limit, 0.8 * limit);
-}
-
-double PairPMB::stable_time_step()
-{
-  const int nlocal = atom->nlocal;
-  if (list_generation != cached_generation) {
-    // A new list: the bond sums of every point, once. Breaking bonds then updates them in
-    // break_bond(), so a step in which bonds broke costs O(points) here, not O(bonds).
-    stiffness_sum.assign(nlocal, 0.0);    // sum_j k_ij / xi_ij over intact bonds, k = c beta V_i V_j
-    intact_bonds.assign(nlocal, 0);
-    for (int i = 0; i < nlocal; i++)
-      for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
-        const ListedBond &bond = bond_list[b];
-        if (bond.stiffness_length == 0.0) continue;
-        const double k_over_xi = bond.stiffness_length * bond.inv_ref_length * bond.inv_ref_length;
-        stiffness_sum[i] += k_over_xi, intact_bonds[i]++;
-        if (bond.slot_j != ghost_slot) stiffness_sum[bond.j] += k_over_xi, intact_bonds[bond.j]++;
-      }
-    cached_generation = list_generation;
-    cached_breaks = -1;
-  }
-  if (breaks_here != cached_breaks) {
-    cached_local_dt = HUGE_VAL;
-    // laws::stable_time_step(rho, sum c V_j / xi) = sqrt(2 rho / ...); with m = rho V it is
-    // sqrt(2 m / sum k / xi), so pass the mass and the bond sum directly. A point without intact
-    // bonds sets no limit (its running sum is round-off, not zero).
-    for (int i = 0; i < nlocal; i++)
-      if (intact_bonds[i] > 0 && stiffness_sum[i] > 0.0)
-        cached_local_dt = std::min(cached_local_dt, laws::stable_time_step(atom->rmass[i], stiffness_sum[i]));
-    cached_breaks = breaks_here;
-  }
-  double dt = HUGE_VAL;
-  MPI_Allreduce(&cached_local_dt, &dt, 1, MPI_DOUBLE, MPI_MIN, world);
-  return dt;
 }
 
 namespace {
@@ -763,34 +594,89 @@ void PairPMB::read_restart(FILE *fp)
 
 double PairPMB::memory_usage() { return Pair::memory_usage() + bond_list_bytes(); }
 
-// The force loop's list with its lattice rows and per-point bookkeeping (the families are FixBonds').
+// The list (BondedPair's) with the lattice rows, plastic sets and the rest loop's copies.
 double PairPMB::bond_list_bytes() const
 {
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  return bytes(bond_list) + bytes(first_bond) + bytes(listed_tags) + bytes(listed_images) +
-      bytes(ghost_listed) + bytes(listed_plastic_set) + bytes(row_bonds.rows) + bytes(row_bonds.offsets) + bytes(row_bonds.intact) +
-      bytes(row_slot_settled) + bytes(row_point) + bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) +
-      bytes(rest_copies) +
-      bytes(row_coords) + bytes(row_forces) + bytes(row_anchor) + bytes(row_coords_mixed) +
-      bytes(row_forces_mixed);
+  return BondedPair::bond_list_bytes() + bytes(listed_plastic_set) + bytes(row_bonds.rows) +
+      bytes(row_bonds.offsets) + bytes(row_bonds.intact) + bytes(row_slot_settled) + bytes(row_point) +
+      bytes(row_number) + bytes(row_of_point) + bytes(rest_first) + bytes(rest_bonds) + bytes(rest_copies) +
+      bytes(row_coords) + bytes(row_forces) + bytes(row_anchor) + bytes(row_coords_mixed) + bytes(row_forces_mixed);
 }
 
-int PairPMB::pack_forward_comm(int n, int *list, double *buf, int, int *)
+// BondedPair's hooks.
+
+void PairPMB::before_compile()
 {
-  for (int k = 0; k < n; k++) buf[k] = (*forward_values)[list[k]];
-  return n;
+  // Plastic sets not yet saved must belong to these very atoms (FixBonds saves them before atoms move).
+  save_plastic_sets();
+  listed_plastic_set.clear();
 }
 
-void PairPMB::unpack_forward_comm(int n, int first, double *buf)
+// A bond's constants from its two ends (the force loop's, and the row compile's for broken ones).
+void PairPMB::set_bond_constants(int i, int p, int j, ListedBond &bond)
 {
-  for (int k = 0; k < n; k++) (*forward_values)[first + k] = buf[k];
+  const double *vfrac = atom->vfrac;
+  const int *type = atom->type;
+  const double r0 = bonds->ref_length[i][p];
+  bond.inv_ref_length = 1.0 / r0;
+  bond.stiffness_length = micromodulus[type[i]][type[j]] * listed_partial_volume(i, j, r0) * vfrac[i] * vfrac[j] * r0;
+  if (surface_correction) bond.stiffness_length *= 0.5 * (surface_factor[i] + surface_factor[j]);
+  bond.crit_stretch = crit_stretch[type[i]][type[j]];
 }
 
-void *PairPMB::extract(const char *name, int &dim)
+void PairPMB::bond_listed(int, int i, int p, int)
 {
-  dim = 0;
-  if (strcmp(name, "horizon") == 0) return &horizon;
-  return nullptr;
+  if (any_plastic) listed_plastic_set.push_back(bonds->bond_values(plastic_column)[i][p]);
+}
+
+void PairPMB::list_updated(bool recompiled)
+{
+  if (!recompiled) rest_copies_stale = true;    // ghost partners re-resolved in the list
+  if (mixed_precision) recentre_rows();    // after: points that lost their last partners count as broken
+}
+
+std::string PairPMB::build_note() const
+{
+  return lattice_rows ? fmt::format("; lattice-row loop {}", row_isa_name(best_row_isa())) : "";
+}
+
+void PairPMB::bond_broke(int i, int j, bool local_pair)
+{
+  if (rows_active && local_pair) clear_row_bond(i, j);
+}
+
+// Writes the listed plastic sets back to the family storage of both ends. Points are found by ID:
+// fixes acting before this save in the same pre-exchange (fix deposit, fix evaporate) may have
+// inserted, deleted or moved local atoms. A point no longer here took its storage with it.
+void PairPMB::save_plastic_sets()
+{
+  if (!plastic_sets_unsaved) return;
+  plastic_sets_unsaved = false;
+  const int nlocal = atom->nlocal, nlisted = static_cast<int>(listed_tags.size());
+  const tagint *tag = atom->tag;
+  std::vector<int> now(nlisted);
+  bool moved = false;
+  for (int k = 0; k < nlisted; k++) {
+    now[k] = (k < nlocal && tag[k] == listed_tags[k]) ? k : -1;
+    moved |= now[k] < 0;
+  }
+  if (moved) {
+    std::unordered_map<tagint, int> where;
+    for (int m = 0; m < nlocal; m++) where[tag[m]] = m;
+    for (int k = 0; k < nlisted; k++)
+      if (now[k] < 0) {
+        const auto it = where.find(listed_tags[k]);
+        if (it != where.end()) now[k] = it->second;
+      }
+  }
+  double **plastic_set = bonds->bond_values(plastic_column);
+  for (int i = 0; i < nlisted; i++)
+    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+      const ListedBond &bond = bond_list[b];
+      if (now[i] >= 0) plastic_set[now[i]][bond.slot_i] = listed_plastic_set[b];
+      if (bond.slot_j != ghost_slot && now[bond.j] >= 0) plastic_set[now[bond.j]][bond.slot_j] = listed_plastic_set[b];
+    }
 }
 
 }    // namespace PDEM

@@ -16,6 +16,7 @@
 #include "analysis/compute_pdem_fields_atom.h"
 #include "analysis/compute_pdem_fragments.h"
 #include "pd/fix_pdem_bonds.h"
+#include "pd/pair_pdem_lps.h"
 #include "pd/pair_pdem_pmb.h"
 
 #include <string>
@@ -41,6 +42,8 @@ struct StyleEntry {
 
 const StyleEntry pdem_styles[] = {
     {"pair", "pdem/pmb", "PDEM bond-based PMB peridynamics with damage", create<PDEM::PairPMB>, nullptr},
+    {"pair", "pdem/lps", "PDEM state-based linear peridynamic solid (any Poisson ratio) with damage",
+     create<PDEM::PairLPS>, nullptr},
     {"fix", "PDEM/BONDS", "PDEM bond families (internal, created by pair pdem/pmb)", nullptr,
      create<PDEM::FixBonds>},
     {"pair", "pdem/hertz/mindlin", "PDEM Hertz-Mindlin contact with damping, friction, rolling",

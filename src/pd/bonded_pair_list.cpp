@@ -1,6 +1,6 @@
-// pair pdem/pmb: the force loop's flat list of intact bonds, compiled from the families when
+// Bonded PD pair styles: the force loop's flat list of intact bonds, compiled from the families when
 // atoms migrate or are sorted; ghost partners, partners that vanished, and breaking a bond.
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_pair.h"
 
 #include "common/profile.h"
 #include "laws/pmb.h"
@@ -31,53 +31,40 @@ constexpr double unbounded = std::numeric_limits<double>::infinity();
 // Flat list of the intact bonds, grouped by local atom i. A bond between two local points is
 // listed once (from its lower local index) and acts on both; a bond to a ghost is listed by each
 // rank that owns one end, and acts on the local end only, so no reverse communication is needed.
-void PairPMB::compile_bond_list()
+void BondedPair::compile_bond_list()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const int *type = atom->type;
   const tagint *tag = atom->tag;
   const double *vfrac = atom->vfrac;
-  std::vector<double> spacing;
+  point_spacing.clear();
   if (partial_volume) {
-    spacing.resize(nall);
-    for (int i = 0; i < nall; i++) spacing[i] = std::cbrt(vfrac[i]);
+    point_spacing.resize(nall);
+    for (int i = 0; i < nall; i++) point_spacing[i] = std::cbrt(vfrac[i]);
   }
 
   if (surface_correction && surface_factor.size() < static_cast<size_t>(nall))
-    error->one(FLERR, "Pair pdem/pmb: surface correction factors are missing for ghost atoms");
+    error->one(FLERR, "Pair {}: surface correction factors are missing for ghost atoms", style_name());
 
-  // Plastic sets not yet saved must belong to these very atoms (FixBonds saves them before atoms move).
-  save_plastic_sets();
+  before_compile();
   bond_list.clear();
-  listed_plastic_set.clear();
   unresolved_partners.clear();
   ghost_listed.clear();
   first_bond.assign(nlocal + 1, 0);
-  // A bond's constants from its two ends (the force loop's, and the row compile's for broken ones).
-  auto set_constants = [&](int i, int p, int j, ListedBond &bond) {
-    const double r0 = bonds->ref_length[i][p];
-    const double beta = partial_volume ? laws::partial_volume_factor(r0, horizon, 0.5 * (spacing[i] + spacing[j]))
-                                       : 1.0;
-    bond.inv_ref_length = 1.0 / r0;
-    bond.stiffness_length = micromodulus[type[i]][type[j]] * beta * vfrac[i] * vfrac[j] * r0;
-    if (surface_correction) bond.stiffness_length *= 0.5 * (surface_factor[i] + surface_factor[j]);
-    bond.crit_stretch = crit_stretch[type[i]][type[j]];
-  };
   // Bonds broken before this compile between two local points, with their constants: the row
   // compile takes them as slots that stay empty, so that damage does not cut the lattice rows
   // into pieces too short to keep (the bonds left intact around them would fall to the list).
   std::vector<std::pair<int, ListedBond>> broken_local;
-  const bool rows_wanted = rows_allowed();
+  const bool keep_broken = wants_broken_local();
   for (int i = 0; i < nlocal; i++) {
     first_bond[i] = static_cast<int>(bond_list.size());
     const int n = bonds->npartner[i];
     if (n > 0 && bonds->owner[i] != tag[i])
-      error->one(FLERR, "Pair pdem/pmb: atom IDs changed after the bond families were built (atom {} was atom "
+      error->one(FLERR, "Pair {}: atom IDs changed after the bond families were built (atom {} was atom "
                         "{}); families name their partners by ID: delete PD points with 'delete_atoms ... "
-                        "compress no' and do not use 'reset_atoms id'", tag[i], bonds->owner[i]);
+                        "compress no' and do not use 'reset_atoms id'", style_name(), tag[i], bonds->owner[i]);
     for (int p = 0; p < n; p++) {
       const bool was_broken = bonds->broken[i][p];
-      if (was_broken && !rows_wanted) continue;
+      if (was_broken && !keep_broken) continue;
       const int mapped = local_index_of(bonds->partner[i][p]);
       if (mapped < 0) {    // deleted, or beyond the ghost cutoff: resolve_missing_partners() decides
         if (!was_broken) unresolved_partners.emplace_back(i, p);
@@ -92,7 +79,7 @@ void PairPMB::compile_bond_list()
           bond.j = j;
           bond.slot_i = static_cast<std::uint16_t>(p);
           bond.slot_j = 0;    // a local partner (not looked up: the bond is not listed)
-          set_constants(i, p, j, bond);
+          set_bond_constants(i, p, j, bond);
           broken_local.emplace_back(i, bond);
         }
         continue;
@@ -102,9 +89,9 @@ void PairPMB::compile_bond_list()
       bond.slot_i = static_cast<std::uint16_t>(p);
       bond.slot_j = ghost_slot;    // for a local partner: set below
       if (j >= nlocal) ghost_listed.emplace_back(i, static_cast<int>(bond_list.size()));
-      set_constants(i, p, j, bond);
+      set_bond_constants(i, p, j, bond);
       bond_list.push_back(bond);
-      if (any_plastic) listed_plastic_set.push_back(bonds->bond_values(plastic_column)[i][p]);
+      bond_listed(static_cast<int>(bond_list.size()) - 1, i, p, j);
     }
   }
   first_bond[nlocal] = static_cast<int>(bond_list.size());
@@ -124,7 +111,8 @@ void PairPMB::compile_bond_list()
       int c = cursor[j];
       while (c < n && family[c] < tag[i]) c++;
       if (c == n || family[c] != tag[i])
-        error->one(FLERR, "Pair pdem/pmb: bond {}-{} is missing from the family of atom {}", tag[i], tag[j], tag[j]);
+        error->one(FLERR, "Pair {}: bond {}-{} is missing from the family of atom {}", style_name(), tag[i], tag[j],
+                   tag[j]);
       bond.slot_j = static_cast<std::uint16_t>(c);
       cursor[j] = c + 1;
     }
@@ -132,12 +120,12 @@ void PairPMB::compile_bond_list()
   listed_tags.assign(tag, tag + nlocal);
   listed_images.assign(atom->image, atom->image + nlocal);
   list_stale = false;
-  compile_rows(broken_local);
+  after_compile(broken_local);
 }
 
 // After a reneighbouring that moved no local atom (same IDs in the same slots, no periodic
 // wrap), only ghost indices changed: re-resolve those. Returns false if a full compile is needed.
-bool PairPMB::refresh_ghost_partners()
+bool BondedPair::refresh_ghost_partners()
 {
   const int nlocal = atom->nlocal;
   if (static_cast<int>(listed_tags.size()) != nlocal) return false;
@@ -154,41 +142,8 @@ bool PairPMB::refresh_ghost_partners()
   return true;
 }
 
-// Writes the listed plastic sets back to the family storage of both ends. Points are found by ID:
-// fixes acting before this save in the same pre-exchange (fix deposit, fix evaporate) may have
-// inserted, deleted or moved local atoms. A point no longer here took its storage with it.
-void PairPMB::save_plastic_sets()
-{
-  if (!plastic_sets_unsaved) return;
-  plastic_sets_unsaved = false;
-  const int nlocal = atom->nlocal, nlisted = static_cast<int>(listed_tags.size());
-  const tagint *tag = atom->tag;
-  std::vector<int> now(nlisted);
-  bool moved = false;
-  for (int k = 0; k < nlisted; k++) {
-    now[k] = (k < nlocal && tag[k] == listed_tags[k]) ? k : -1;
-    moved |= now[k] < 0;
-  }
-  if (moved) {
-    std::unordered_map<tagint, int> where;
-    for (int m = 0; m < nlocal; m++) where[tag[m]] = m;
-    for (int k = 0; k < nlisted; k++)
-      if (now[k] < 0) {
-        const auto it = where.find(listed_tags[k]);
-        if (it != where.end()) now[k] = it->second;
-      }
-  }
-  double **plastic_set = bonds->bond_values(plastic_column);
-  for (int i = 0; i < nlisted; i++)
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
-      const ListedBond &bond = bond_list[b];
-      if (now[i] >= 0) plastic_set[now[i]][bond.slot_i] = listed_plastic_set[b];
-      if (bond.slot_j != ghost_slot && now[bond.j] >= 0) plastic_set[now[bond.j]][bond.slot_j] = listed_plastic_set[b];
-    }
-}
-
 // atom->map() without reading past the map array: a deleted atom's ID may exceed its length.
-int PairPMB::local_index_of(tagint tag) const
+int BondedPair::local_index_of(tagint tag) const
 {
   if (atom->map_style == Atom::MAP_ARRAY && tag > atom->map_tag_max) return -1;
   return atom->map(tag);
@@ -199,7 +154,7 @@ int PairPMB::local_index_of(tagint tag) const
 // from now on (the point is gone, so is its share of the family); a partner that still exists is
 // an error. Collective: called on every rank whenever the list may have changed. Costs
 // one integer reduction unless a partner is missing.
-void PairPMB::resolve_missing_partners()
+void BondedPair::resolve_missing_partners()
 {
   const int nlocal_missing = static_cast<int>(unresolved_partners.size());
   int nmissing = 0;
@@ -225,10 +180,10 @@ void PairPMB::resolve_missing_partners()
   }
   MPI_Allreduce(&here, &exists, 1, MPI_LMP_TAGINT, MPI_MAX, world);
   if (exists > 0)
-    error->all(FLERR, "Pair pdem/pmb: atom {} is an intact bond partner of a point on another rank but not "
+    error->all(FLERR, "Pair {}: atom {} is an intact bond partner of a point on another rank but not "
                       "within its ghost cutoff {}; an intact bond has grown beyond it (bonds are followed to a stretch of "
                       "1 however large s0 is: the body is flying apart)",
-               exists, comm->cutghostuser);
+               style_name(), exists, comm->cutghostuser);
 
   // The partner's volume and spacing went with it: take the point's own (exact on one lattice).
   const double *vfrac = atom->vfrac;
@@ -249,7 +204,7 @@ void PairPMB::resolve_missing_partners()
   unresolved_partners.clear();
 }
 
-void PairPMB::break_bond(int i, ListedBond &bond)
+void BondedPair::break_bond(int i, ListedBond &bond)
 {
   const int j = bond.j;
   const double *vfrac = atom->vfrac;
@@ -267,7 +222,7 @@ void PairPMB::break_bond(int i, ListedBond &bond)
     stiffness_sum[i] -= k_over_xi, intact_bonds[i]--;
     if (bond.slot_j != ghost_slot) stiffness_sum[j] -= k_over_xi, intact_bonds[j]--;
   }
-  if (rows_active && bond.slot_j != ghost_slot) clear_row_bond(i, j);
+  bond_broke(i, j, bond.slot_j != ghost_slot);
   bond.stiffness_length = 0.0;
   bond.crit_stretch = unbounded;
   breaks_here++;

@@ -1,6 +1,6 @@
-// pair pdem/pmb: the bond families, built once from the reference configuration, with their
+// Bonded PD pair styles: the bond families, built once from the reference configuration, with their
 // partial volumes and surface-correction factors.
-#include "pd/pair_pdem_pmb.h"
+#include "pd/bonded_pair.h"
 
 #include "common/profile.h"
 #include "laws/pmb.h"
@@ -23,7 +23,7 @@ using namespace LAMMPS_NS;
 
 namespace PDEM {
 
-double PairPMB::lattice_spacing_max() const
+double BondedPair::lattice_spacing_max() const
 {
   double local = 0.0;
   const int *type = atom->type;
@@ -37,7 +37,7 @@ double PairPMB::lattice_spacing_max() const
 // Families from the reference (current) configuration, once: every PD point j within the
 // horizon (plus half a cell with partial volumes) of a local PD point i, via a cell list over
 // local and ghost atoms. Partners are sorted by atom ID so a bond's mirror is found by bisection.
-void PairPMB::build_families()
+void BondedPair::build_families()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   double **x = atom->x;
@@ -99,22 +99,22 @@ void PairPMB::build_families()
             if (r_sq > reach_sq) continue;    // beyond any family (beta is 0 there)
             const double r = std::sqrt(r_sq);
             if (r == 0.0)
-              error->one(FLERR, "Pair pdem/pmb: PD points {} and {} coincide", tag[i], tag[j]);
+              error->one(FLERR, "Pair {}: PD points {} and {} coincide", style_name(), tag[i], tag[j]);
             const double spacing = 0.5 * (dx_i + spacing_of[j]);
             const double beta = partial_volume ? laws::partial_volume_factor(r, horizon, spacing)
                                                : (r <= horizon ? 1.0 : 0.0);
             if (beta <= 0.0) continue;
             if (tag[j] == tag[i])
-              error->one(FLERR, "Pair pdem/pmb: atom {} is in its own horizon through a periodic image; "
-                                "the periodic box must be longer than twice the horizon", tag[i]);
+              error->one(FLERR, "Pair {}: atom {} is in its own horizon through a periodic image; "
+                                "the periodic box must be longer than twice the horizon", style_name(), tag[i]);
             fam.emplace_back(tag[j], r);
             family_volume_here[i] += beta * vfrac[j];
           }
     std::sort(fam.begin(), fam.end());
     for (size_t p = 1; p < fam.size(); p++)
       if (fam[p].first == fam[p - 1].first)
-        error->one(FLERR, "Pair pdem/pmb: atom {} meets atom {} twice through periodic images; the periodic "
-                          "box must be longer than twice the horizon", tag[i], fam[p].first);
+        error->one(FLERR, "Pair {}: atom {} meets atom {} twice through periodic images; the periodic "
+                          "box must be longer than twice the horizon", style_name(), tag[i], fam[p].first);
     widest = std::max(widest, static_cast<int>(fam.size()));
   }
   int width = 0;
@@ -126,11 +126,11 @@ void PairPMB::build_families()
   MPI_Allreduce(&lonely_here, &lonely, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   MPI_Allreduce(&pd_here, &pd_points, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (lonely > 0 && comm->me == 0)
-    error->warning(FLERR, "pair pdem/pmb: {} of {} PD points have no bond within the horizon {:.6g} (largest "
+    error->warning(FLERR, "pair {}: {} of {} PD points have no bond within the horizon {:.6g} (largest "
                           "spacing V^(1/3) = {:.6g}): they move as free particles. Is the horizon below the "
-                          "spacing, or are they isolated?", lonely, pd_points, horizon, dx_max);
+                          "spacing, or are they isolated?", style_name(), lonely, pd_points, horizon, dx_max);
   if (width >= ghost_slot)
-    error->all(FLERR, "Pair pdem/pmb: a family of {} bonds is too large (horizon / spacing too big)", width);
+    error->all(FLERR, "Pair {}: a family of {} bonds is too large (horizon / spacing too big)", style_name(), width);
   bonds->set_width(std::max(width, 1));
 
   for (int i = 0; i < nlocal; i++) {
@@ -149,6 +149,7 @@ void PairPMB::build_families()
   for (int i = 0; i < nlocal; i++) bonds->family_volume[i] = family_volume_here[i];
   bonds->built = true;
   if (surface_correction) exchange_surface_factors();
+  families_ready();
   compile_bond_list();
 
   bigint nb_local = 0, nb = 0;
@@ -158,22 +159,28 @@ void PairPMB::build_families()
   double bytes_local = bonds->bytes_for_points(nlocal) + bond_list_bytes(), bytes = 0.0;
   MPI_Allreduce(&bytes_local, &bytes, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0)
-    utils::logmesg(lmp, "pair pdem/pmb: built {} bonds ({} per point at most), horizon {:.6g}; bond memory "
+    utils::logmesg(lmp, "pair {}: built {} bonds ({} per point at most), horizon {:.6g}; bond memory "
                         "{:.1f} MiB = {:.1f} bytes per bond{}\n",
-                   nb / 2, width, horizon, bytes / 1048576.0, nb > 0 ? bytes / (0.5 * nb) : 0.0,
-                   lattice_rows ? fmt::format("; lattice-row loop {}", row_isa_name(best_row_isa())) : "");
+                   style_name(), nb / 2, width, horizon, bytes / 1048576.0, nb > 0 ? bytes / (0.5 * nb) : 0.0,
+                   build_note());
 }
 
-double PairPMB::partial_volume_of(int i, int j, double ref_length) const
+double BondedPair::partial_volume_of(int i, int j, double ref_length) const
 {
   if (!partial_volume) return 1.0;
   const double *vfrac = atom->vfrac;
   return laws::partial_volume_factor(ref_length, horizon, 0.5 * (std::cbrt(vfrac[i]) + std::cbrt(vfrac[j])));
 }
 
+double BondedPair::listed_partial_volume(int i, int j, double ref_length) const
+{
+  if (!partial_volume) return 1.0;
+  return laws::partial_volume_factor(ref_length, horizon, 0.5 * (point_spacing[i] + point_spacing[j]));
+}
+
 // Surface-correction factor of each local point from its initial family volume; ghosts receive
 // their owners' by forward communication. Collective: called on every rank at the same steps.
-void PairPMB::exchange_surface_factors()
+void BondedPair::exchange_surface_factors()
 {
   surface_factor.assign(atom->nmax, 1.0);
   const int *type = atom->type;
