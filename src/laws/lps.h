@@ -1,10 +1,10 @@
 // Linear peridynamic solid (LPS), an ordinary state-based law for any Poisson ratio: the law of
 // one point's family.
 //
-// Pure functions, no LAMMPS (Silling, Epton, Weckner, Xu & Askari 2007, J. Elasticity 88:151,
-// section 15; Mitchell 2011, SAND2011-3166, for the damaged form used here: the weighted volume
-// stays that of the reference family and a broken bond drops out of the sums). Doc:
-// doc/theory.md (state-based law). All quantities SI.
+// Pure functions, no LAMMPS (Silling, Epton, Weckner, Xu & Askari 2007, J. Elasticity 88:151).
+// With damage (this code's convention, doc/theory.md 7.3): the weighted volume stays that of the
+// reference family and a broken bond drops out of the dilatation and force sums. Doc:
+// doc/theory.md section 7. All quantities SI.
 //
 // For a point i and its family of partners j (reference bond length xi, current length r,
 // extension e = r - xi, weight w_j = beta_ij V_j, influence omega(xi)):
@@ -24,9 +24,9 @@
 namespace PDEM {
 namespace laws {
 
-// The influence function omega(xi). uniform: omega = 1 (stock LAMMPS peri/lps, Peridigm's
-// default). inverse: omega = delta / xi, with which the law at nu = 1/4 is bond-based PMB
-// (see pmb_equivalent_micromodulus()).
+// The influence function omega(xi). inverse: omega = delta / xi (stock LAMMPS peri/lps uses 1/xi,
+// the same law: a constant factor of omega cancels in omega / m), with which the law at nu = 1/4
+// is bond-based PMB (see continuum_weighted_volume()). uniform: omega = 1.
 enum class Influence { uniform, inverse };
 
 inline double influence(Influence kind, double xi, double horizon)
@@ -58,11 +58,37 @@ inline double force_state(double bulk, double shear, double theta, double weight
   return (3.0 * bulk * theta * xi + 15.0 * shear * ed) * omega / weighted_volume;
 }
 
+// The force state factored per point, for loops: t_ij = omega (xi P_i + e Q_i) with the point's
+// volumetric coefficient P = (3K - 5G) theta / m and deviatoric coefficient Q = 15 G / m, so that a
+// bond's pair t_ij + t_ji = omega (xi (P_i + P_j) + e (Q_i + Q_j)) needs two numbers per end.
+inline double volumetric_coefficient(double bulk, double shear, double theta, double weighted_volume)
+{
+  return weighted_volume > 0.0 ? (3.0 * bulk - 5.0 * shear) * theta / weighted_volume : 0.0;
+}
+inline double deviatoric_coefficient(double shear, double weighted_volume)
+{
+  return weighted_volume > 0.0 ? 15.0 * shear / weighted_volume : 0.0;
+}
+// The pair t_ij + t_ji per unit omega xi, from the two ends' coefficient sums and the stretch
+// s = e / xi: (P_i + P_j) + s (Q_i + Q_j).
+inline double pair_state_per_omega_xi(double volumetric_sum, double deviatoric_sum, double stretch)
+{
+  return volumetric_sum + stretch * deviatoric_sum;
+}
+
 // One bond's part of the deviatoric energy sum, omega w (e^d)^2.
 inline double deviatoric_energy_part(double omega_w, double extension, double theta, double xi)
 {
   const double ed = deviatoric_extension(extension, theta, xi);
   return omega_w * ed * ed;
+}
+
+// The same sum from one pass over the bonds, before theta is known: sum omega w (e - theta xi/3)^2
+// = sum omega w e^2 - (2 theta / 3) sum omega w xi e + (theta^2 / 9) m = sum omega w e^2 - m theta^2 / 9
+// (the middle sum is theta m / 3). `extension_square_sum` is sum omega w e^2 over the intact bonds.
+inline double deviatoric_sum_from_squares(double extension_square_sum, double theta, double weighted_volume)
+{
+  return extension_square_sum - weighted_volume * theta * theta / 9.0;
 }
 
 // W_i = K theta^2 / 2 + 15 G / (2 m) * (the sum of the deviatoric energy parts).

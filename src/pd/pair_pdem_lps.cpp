@@ -24,6 +24,7 @@ using namespace LAMMPS_NS;
 namespace PDEM {
 
 namespace {
+enum class Tally { none, global, per_atom };
 // Layout 1: the horizon, partial_volume, influence; per type E, nu, rho; per type pair (I <= J)
 // its setflag and, if set, s0 as given (NaN = not given).
 constexpr std::int32_t restart_layout = restart_layout_tag(6, 1);
@@ -218,7 +219,7 @@ void PairLPS::families_ready()
     }
     m[i] = sum;
   }
-  weighted_volume_current = false;
+  ghost_constants_current = false;
 }
 
 void PairLPS::set_bond_constants(int i, int p, int j, ListedBond &bond)
@@ -234,112 +235,175 @@ void PairLPS::set_bond_constants(int i, int p, int j, ListedBond &bond)
 
 void PairLPS::bond_listed(int, int i, int p, int j)
 {
+  const double *vfrac = atom->vfrac;
   const double xi = bonds->ref_length[i][p];
-  listed_weight.push_back(laws::influence(influence, xi, horizon) * listed_partial_volume(i, j, xi));
+  const double k = laws::influence(influence, xi, horizon) * listed_partial_volume(i, j, xi) * vfrac[i] * vfrac[j];
+  law_bonds.push_back({k * xi, k * xi * xi});
 }
 
-// Ghosts' m, after every list update (the ghosts may be other atoms). Collective.
-void PairLPS::communicate_weighted_volumes()
+// Ghosts' m and Q, after every list update (the ghosts may be other atoms). Collective.
+void PairLPS::communicate_ghost_constants()
 {
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  weighted_volume.assign(std::max(nall, atom->nmax), 0.0);
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost, n = std::max(nall, atom->nmax);
+  const int *type = atom->type;
+  weighted_volume.assign(n, 0.0);
+  deviatoric.assign(n, 0.0);
   const double *m = bonds->point_values(weighted_volume_column);
-  for (int i = 0; i < nlocal; i++) weighted_volume[i] = std::isnan(m[i]) ? 0.0 : m[i];
+  for (int i = 0; i < nlocal; i++) {
+    weighted_volume[i] = std::isnan(m[i]) ? 0.0 : m[i];
+    if (setflag[type[i]][type[i]]) deviatoric[i] = laws::deviatoric_coefficient(shear[type[i]], weighted_volume[i]);
+  }
   comm_forward = 1;
-  forward_values = &weighted_volume;
-  comm->forward_comm(this);
-  weighted_volume_current = true;
+  for (std::vector<double> *values : {&weighted_volume, &deviatoric}) {
+    forward_values = values;
+    comm->forward_comm(this);
+  }
+  ghost_constants_current = true;
+}
+
+template <bool WITH_DIRECTION> inline int PairLPS::gather_geometry(int i, const double *x)
+{
+  const int n = first_bond[i + 1] - first_bond[i];
+  const int widest = bonds->max_partners;
+  if (static_cast<int>(bond_geometry.size()) < 5 * widest) bond_geometry.resize(5 * static_cast<size_t>(widest));
+  double *gdx = bond_geometry.data(), *gdy = gdx + widest, *gdz = gdy + widest, *gr = gdz + widest, *gs = gr + widest;
+  const ListedBond *own = bond_list.data() + first_bond[i];
+  const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+  // Partner loads and square roots without branches, so that the CPU overlaps them across bonds
+  // (as pdem/pmb's list loop).
+  for (int g = 0; g < n; g++) {
+    const int j = own[g].j;
+    const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi, dz = x[3 * j + 2] - zi;
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (WITH_DIRECTION) gdx[g] = dx, gdy[g] = dy, gdz[g] = dz;
+    gr[g] = r;
+    gs[g] = laws::stretch_from_inverse(r, own[g].inv_ref_length);
+  }
+  return n;
 }
 
 void PairLPS::break_and_dilate()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  double **x = atom->x;
+  const double *x = atom->x[0];
   const double *vfrac = atom->vfrac;
-  dilatation.assign(std::max(nall, atom->nmax), 0.0);
-  for (int i = 0; i < nlocal; i++)
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+  const int *type = atom->type;
+  // sum_j k xi^2 s = V_i sum_j omega beta V_j xi e: theta_i = 3 / (m_i V_i) times it; and for the
+  // energy sum_j k xi^2 s^2 = V_i sum_j omega beta V_j e^2 (laws::deviatoric_sum_from_squares()).
+  std::vector<double> &sum = dilatation;
+  sum.assign(nlocal, 0.0);
+  const bool squares = eflag_global || eflag_atom;
+  if (squares) deviatoric_sum.assign(nlocal, 0.0);
+  const int widest = bonds->max_partners;
+  for (int i = 0; i < nlocal; i++) {
+    const int n = gather_geometry<false>(i, x);
+    const double *gs = bond_geometry.data() + 4 * widest;
+    double sum_i = 0.0, squares_i = 0.0;
+    for (int g = 0; g < n; g++) {
+      const int b = first_bond[i] + g;
       ListedBond &bond = bond_list[b];
       if (bond.stiffness_length == 0.0) continue;    // broken
-      const int j = bond.j;
-      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (laws::bond_breaks(laws::stretch_from_inverse(r, bond.inv_ref_length), bond.crit_stretch)) {
+      const double s = gs[g];
+      if (laws::bond_breaks(s, bond.crit_stretch)) {
         break_bond(i, bond);
         continue;
       }
-      const double xi = 1.0 / bond.inv_ref_length;
-      const double part = laws::dilatation_part(listed_weight[b], xi, r - xi);
-      dilatation[i] += part * vfrac[j];
-      if (bond.slot_j != ghost_slot) dilatation[j] += part * vfrac[i];
+      const double part = law_bonds[b].k_xi_xi * s;
+      const bool local_pair = bond.slot_j != ghost_slot;
+      sum_i += part;
+      if (local_pair) sum[bond.j] += part;
+      if (squares) {
+        squares_i += part * s;
+        if (local_pair) deviatoric_sum[bond.j] += part * s;
+      }
     }
-  for (int i = 0; i < nlocal; i++) dilatation[i] = laws::dilatation(dilatation[i], weighted_volume[i]);
+    sum[i] += sum_i;
+    if (squares) deviatoric_sum[i] += squares_i;
+  }
+  volumetric.assign(std::max(nall, atom->nmax), 0.0);
+  for (int i = 0; i < nlocal; i++) {
+    const double m = weighted_volume[i];
+    dilatation[i] = laws::dilatation(sum[i] / vfrac[i], m);
+    if (setflag[type[i]][type[i]])
+      volumetric[i] = laws::volumetric_coefficient(bulk[type[i]], shear[type[i]], dilatation[i], m);
+  }
   comm_forward = 1;
-  forward_values = &dilatation;
+  forward_values = &volumetric;
   comm->forward_comm(this);
 }
 
-// The bond's force on i along the unit vector to j, V_i V_j beta (t_ij + t_ji): force_state() is
-// linear in omega, so passing the listed omega beta gives beta t.
-double PairLPS::pair_force(int i, int j, double omega_beta, double xi, double extension) const
+// TALLY: forces only; energy and the global virial (the virial of bonds between local points from
+// sum_i x_i (x) f_i afterwards, so that the loop pays per bond only for bonds to ghosts); or per-atom
+// energy and virial, per bond. The energy's sums come from the first pass.
+template <int TALLY> void PairLPS::eval()
 {
-  const int *type = atom->type;
-  const double *vfrac = atom->vfrac;
-  const double ti = laws::force_state(bulk[type[i]], shear[type[i]], dilatation[i], weighted_volume[i], omega_beta, xi,
-                                      extension);
-  const double tj = laws::force_state(bulk[type[j]], shear[type[j]], dilatation[j], weighted_volume[j], omega_beta, xi,
-                                      extension);
-  return vfrac[i] * vfrac[j] * (ti + tj);
-}
-
-template <bool ENERGY> void PairLPS::eval()
-{
-  double **x = atom->x, **f = atom->f;
+  constexpr bool ENERGY = TALLY != int(Tally::none), PER_ATOM = TALLY == int(Tally::per_atom);
+  const double *x = atom->x[0];
+  double *f = atom->f[0];
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
   const double *vfrac = atom->vfrac;
-  if (ENERGY) deviatoric_sum.assign(nlocal, 0.0);
+  const double *P = volumetric.data(), *Q = deviatoric.data();
+  const bool want_energy = eflag_global || eflag_atom, want_virial = vflag_either;
+  if (ENERGY && !PER_ATOM && want_virial) force_before.assign(f, f + 3 * nlocal);
   double vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  for (int i = 0; i < nlocal; i++)
-    for (int b = first_bond[i]; b < first_bond[i + 1]; b++) {
+  const int widest = bonds->max_partners;
+  for (int i = 0; i < nlocal; i++) {
+    const int n = gather_geometry<true>(i, x);
+    const double *gdx = bond_geometry.data(), *gdy = gdx + widest, *gdz = gdy + widest, *gr = gdz + widest,
+                 *gs = gr + widest;
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    for (int g = 0; g < n; g++) {
+      const int b = first_bond[i] + g;
       const ListedBond &bond = bond_list[b];
       if (bond.stiffness_length == 0.0) continue;
       const int j = bond.j;
-      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double xi = 1.0 / bond.inv_ref_length, e = r - xi;
-      const double fr = pair_force(i, j, listed_weight[b], xi, e) / r;    // force on i per unit of x_j - x_i
+      const double s = gs[g], dx = gdx[g], dy = gdy[g], dz = gdz[g];
+      // Force on i per unit of (x_j - x_i): V_i V_j beta (t_ij + t_ji) / r.
+      const double fr = law_bonds[b].k_xi * laws::pair_state_per_omega_xi(P[i] + P[j], Q[i] + Q[j], s) / gr[g];
+      fxi += fr * dx, fyi += fr * dy, fzi += fr * dz;
       const bool local_pair = bond.slot_j != ghost_slot;
-      for (int k = 0; k < 3; k++) f[i][k] += fr * d[k];
-      if (local_pair)
-        for (int k = 0; k < 3; k++) f[j][k] -= fr * d[k];
-      if (!ENERGY) continue;
-      deviatoric_sum[i] += laws::deviatoric_energy_part(listed_weight[b] * vfrac[j], e, dilatation[i], xi);
-      if (local_pair) deviatoric_sum[j] += laws::deviatoric_energy_part(listed_weight[b] * vfrac[i], e, dilatation[j], xi);
-      if (vflag_either) {
+      if (local_pair) f[3 * j] -= fr * dx, f[3 * j + 1] -= fr * dy, f[3 * j + 2] -= fr * dz;
+      if (!ENERGY || !want_virial) continue;
+      if (PER_ATOM) {
         // -(x_j - x_i) (x) f_b; a bond to a ghost is tallied by both ranks, half each.
         const double share = local_pair ? 1.0 : 0.5;
-        const double v[6] = {-fr * d[0] * d[0], -fr * d[1] * d[1], -fr * d[2] * d[2],
-                             -fr * d[0] * d[1], -fr * d[0] * d[2], -fr * d[1] * d[2]};
+        const double v[6] = {-fr * dx * dx, -fr * dy * dy, -fr * dz * dz, -fr * dx * dy, -fr * dx * dz, -fr * dy * dz};
         for (int k = 0; k < 6; k++) vsum[k] += share * v[k];
         if (vflag_atom) {
           for (int k = 0; k < 6; k++) vatom[i][k] += 0.5 * v[k];
           if (local_pair)
             for (int k = 0; k < 6; k++) vatom[j][k] += 0.5 * v[k];
         }
+      } else if (!local_pair) {
+        // The sum over local x_i (x) f_i counts this bond at x_i only: -1/2 (x_i + x_j) (x) f_b corrects it.
+        const double fb[3] = {fr * dx, fr * dy, fr * dz};
+        const double xs[3] = {2.0 * x[3 * i] + dx, 2.0 * x[3 * i + 1] + dy, 2.0 * x[3 * i + 2] + dz};
+        add_outer_product(vsum, xs, fb, -0.5);
       }
     }
-  if (!ENERGY) return;
-  // Energy per point, E = sum_i V_i W_i over the local points.
-  for (int i = 0; i < nlocal; i++) {
-    if (!setflag[type[i]][type[i]]) continue;
-    const double w = vfrac[i] * laws::energy_density(bulk[type[i]], shear[type[i]], dilatation[i], weighted_volume[i],
-                                                     deviatoric_sum[i]);
-    if (eflag_global) eng_vdwl += w;
-    if (eflag_atom) eatom[i] += w;
+    f[3 * i] += fxi, f[3 * i + 1] += fyi, f[3 * i + 2] += fzi;
   }
-  if (vflag_global)
+  if (!ENERGY) return;
+  if (want_energy)
+    // Energy per point, E = sum_i V_i W_i over the local points (the squares from the first pass).
+    for (int i = 0; i < nlocal; i++) {
+      if (!setflag[type[i]][type[i]]) continue;
+      const double m = weighted_volume[i];
+      const double dev = laws::deviatoric_sum_from_squares(deviatoric_sum[i] / vfrac[i], dilatation[i], m);
+      const double w = vfrac[i] * laws::energy_density(bulk[type[i]], shear[type[i]], dilatation[i], m, dev);
+      if (eflag_global) eng_vdwl += w;
+      if (eflag_atom) eatom[i] += w;
+    }
+  if (vflag_global) {
     for (int k = 0; k < 6; k++) virial[k] += vsum[k];
+    if (!PER_ATOM)
+      for (int i = 0; i < nlocal; i++) {
+        const double df[3] = {f[3 * i] - force_before[3 * i], f[3 * i + 1] - force_before[3 * i + 1],
+                              f[3 * i + 2] - force_before[3 * i + 2]};
+        add_outer_product(virial, x + 3 * i, df);
+      }
+  }
 }
 
 void PairLPS::compute(int eflag, int vflag)
@@ -348,11 +412,12 @@ void PairLPS::compute(int eflag, int vflag)
   if (!bonds || !bonds->built)
     error->all(FLERR, "Pair pdem/lps: bond families are missing (the storage fix {} was removed)", FixBonds::fix_id);
   update_bond_list();
-  if (!weighted_volume_current) communicate_weighted_volumes();
+  if (!ghost_constants_current) communicate_ghost_constants();
   if (update->setupflag && update->whichflag == 1) warn_if_step_unstable();
   break_and_dilate();
-  if (eflag_either || vflag_either) eval<true>();
-  else eval<false>();
+  if (eflag_atom || vflag_atom) eval<int(Tally::per_atom)>();
+  else if (eflag_either || vflag_either) eval<int(Tally::global)>();
+  else eval<int(Tally::none)>();
 }
 
 // Forces as the last evaluation's dilatations give them.
@@ -360,7 +425,7 @@ void PairLPS::for_each_intact_bond(const std::function<void(const BondView &)> &
 {
   if (!bonds || !bonds->built || list_stale) return;
   const int nall = atom->nlocal + atom->nghost;
-  if (static_cast<int>(dilatation.size()) < nall || static_cast<int>(weighted_volume.size()) < nall) return;
+  if (static_cast<int>(volumetric.size()) < nall || static_cast<int>(deviatoric.size()) < nall) return;
   double **x = atom->x;
   const double *vfrac = atom->vfrac;
   for (int i = 0; i < atom->nlocal; i++)
@@ -380,7 +445,9 @@ void PairLPS::for_each_intact_bond(const std::function<void(const BondView &)> &
       const double beta = partial_volume_of(i, j, xi);
       view.weight_for_i = beta * vfrac[j];
       view.weight_for_j = beta * vfrac[i];
-      view.force_per_length = pair_force(i, j, listed_weight[b], xi, r - xi) / r;
+      const double s = laws::stretch_from_inverse(r, bond.inv_ref_length);
+      view.force_per_length = law_bonds[b].k_xi *
+          laws::pair_state_per_omega_xi(volumetric[i] + volumetric[j], deviatoric[i] + deviatoric[j], s) / r;
       visit(view);
     }
 }
@@ -431,8 +498,8 @@ void PairLPS::read_restart(FILE *fp)
 double PairLPS::bond_list_bytes() const
 {
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  return BondedPair::bond_list_bytes() + bytes(listed_weight) + bytes(weighted_volume) + bytes(dilatation) +
-      bytes(deviatoric_sum);
+  return BondedPair::bond_list_bytes() + bytes(law_bonds) + bytes(weighted_volume) + bytes(volumetric) +
+      bytes(deviatoric) + bytes(dilatation) + bytes(deviatoric_sum) + bytes(force_before);
 }
 
 double PairLPS::memory_usage() { return Pair::memory_usage() + bond_list_bytes(); }

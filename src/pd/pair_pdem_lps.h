@@ -44,25 +44,35 @@ class PairLPS : public BondedPair {
   double **crit_stretch = nullptr, **step_micromodulus = nullptr;
 
   int weighted_volume_column = -1;    // m_i in FixBonds (NaN until this style built the families)
-  std::vector<double> listed_weight;  // per listed bond: omega(xi) beta, without the volumes
-  // Per local and ghost point: m, and theta of the last evaluation (forward-communicated).
-  std::vector<double> weighted_volume, dilatation;
-  std::vector<double> deviatoric_sum;    // per local point, energy steps only
-  bool weighted_volume_current = false;  // ghosts' m communicated for this list
+  // Per listed bond, beside BondedPair's list: k xi and k xi^2, with k = omega(xi) beta V_i V_j.
+  struct LawBond {
+    double k_xi, k_xi_xi;
+  };
+  std::vector<LawBond> law_bonds;
+  // Per local and ghost point: m and the force state's coefficients (laws/lps.h) P of the last
+  // evaluation and Q (P travels to ghosts every step, m and Q after every list update).
+  std::vector<double> weighted_volume, volumetric, deviatoric;
+  std::vector<double> dilatation;        // per local point, the last evaluation's theta
+  std::vector<double> deviatoric_sum;    // per local point, energy steps only: sum_j k xi^2 s^2
+  bool ghost_constants_current = false;  // ghosts' m and Q communicated for this list
+  std::vector<double> bond_geometry;     // one point's bonds: d_x | d_y | d_z | r | s
 
   void allocate();
   void derive_pair(int i, int j);
-  void communicate_weighted_volumes();
-  // Pass 1 of a step: bonds past their s0 break; then every point's dilatation, ghosts' too.
+  void communicate_ghost_constants();
+  // Point i's bonds' geometry into bond_geometry (the vector x_j - x_i only WITH_DIRECTION);
+  // returns their count.
+  template <bool WITH_DIRECTION> int gather_geometry(int i, const double *x);
+  // Pass 1 of a step: bonds past their s0 break; then every point's dilatation and P, ghosts' too.
   void break_and_dilate();
-  template <bool ENERGY> void eval();
-  double pair_force(int i, int j, double omega_beta, double xi, double extension) const;
+  template <int TALLY> void eval();
+  std::vector<double> force_before;    // f of local atoms before this style, for the global virial
 
   // BondedPair's hooks.
-  void before_compile() override { listed_weight.clear(); }
+  void before_compile() override { law_bonds.clear(); }
   void set_bond_constants(int i, int p, int j, ListedBond &bond) override;
   void bond_listed(int b, int i, int p, int j) override;
-  void list_updated(bool) override { weighted_volume_current = false; }
+  void list_updated(bool) override { ghost_constants_current = false; }
   void families_ready() override;
   double bond_list_bytes() const override;
 };

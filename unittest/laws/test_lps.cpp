@@ -278,3 +278,54 @@ TEST(LpsLaw, ForcesAreTheNegativeGradientOfTheEnergy)
       }
   }
 }
+
+// The factored form the loops use, omega (xi P + e Q), is the force state, for any theta, m, nu.
+TEST(LpsLaw, FactoredForceStateIsTheForceState)
+{
+  const double youngs = 70e9;
+  for (const double nu : {-0.3, 0.1, 0.25, 0.33, 0.49})
+    for (const double theta : {-2e-3, 0.0, 7e-4}) {
+      const double bulk = bulk_modulus(youngs, nu), shear = shear_modulus(youngs, nu), m = 3.3e-13;
+      const double omega = 1.7, xi = 0.9e-3, e = 4e-7;
+      const double p = volumetric_coefficient(bulk, shear, theta, m), q = deviatoric_coefficient(shear, m);
+      const double factored = omega * xi * pair_state_per_omega_xi(p, q, e / xi);
+      const double direct = force_state(bulk, shear, theta, m, omega, xi, e);
+      EXPECT_NEAR(factored, direct, 1e-12 * (std::fabs(direct) + omega * 15.0 * shear * std::fabs(e) / m));
+    }
+}
+
+// The one-pass form of the deviatoric sum equals the sum of the deviatoric parts on a cut lattice
+// family under a random deformation (round-off of the cancellation: 1e-10 of the squares' sum).
+TEST(LpsLaw, DeviatoricSumFromSquaresIsTheSumOfTheDeviatoricParts)
+{
+  const double dx = 0.5e-3;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> strain(-1e-3, 1e-3);
+  double h[3][3];
+  for (auto &row : h)
+    for (double &v : row) v = strain(random);
+  for (const Influence kind : {Influence::uniform, Influence::inverse}) {
+    double m = 0.0, dil = 0.0, squares = 0.0;
+    std::vector<std::pair<double, double>> bonds;    // (omega w, xi), e
+    std::vector<double> ext;
+    for (int a = -3; a <= 3; a++)
+      for (int b = 0; b <= 3; b++)
+        for (int c = -3; c <= 3; c++) {
+          const Vec xi_v{a * dx, b * dx, c * dx};
+          const double xi = norm(xi_v);
+          const double beta = xi > 0.0 ? partial_volume_factor(xi, horizon, dx) : 0.0;
+          if (beta == 0.0) continue;
+          const double omega_w = influence(kind, xi, horizon) * beta * dx * dx * dx, e = norm(deformed(h, xi_v)) - xi;
+          m += weighted_volume_part(omega_w, xi);
+          dil += dilatation_part(omega_w, xi, e);
+          squares += omega_w * e * e;
+          bonds.push_back({omega_w, xi});
+          ext.push_back(e);
+        }
+    const double theta = dilatation(dil, m);
+    double direct = 0.0;
+    for (size_t k = 0; k < bonds.size(); k++) direct += deviatoric_energy_part(bonds[k].first, ext[k], theta, bonds[k].second);
+    EXPECT_NEAR(deviatoric_sum_from_squares(squares, theta, m), direct, 1e-10 * squares);
+    EXPECT_GT(direct, 1e-3 * squares) << "a deformation with a deviatoric part";
+  }
+}

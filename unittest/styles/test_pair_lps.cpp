@@ -1,7 +1,7 @@
 // pair_style pdem/lps against formulas that do not come from the code under test: linear
 // elasticity (wave speeds, the stress of a homogeneous expansion), finite differences of the
 // style's own energy, conservation laws, pdem/pmb at nu = 1/4, and rank and restart invariance.
-// Reference formulas: Silling et al. 2007 (J. Elasticity 88:151), doc/theory.md section 8.
+// Reference formulas: Silling et al. 2007 (J. Elasticity 88:151), doc/theory.md section 7.
 #include "lammps_session.h"
 
 #include <gtest/gtest.h>
@@ -54,7 +54,7 @@ std::string lps_coeff(double nu, double s0 = 0.5)
 }
 
 // The partial-volume factor of a lattice partner at distance xi (the fraction of its cell inside
-// the horizon, taken along the bond: doc/theory.md 1.4), and omega = delta / xi.
+// the horizon, taken along the bond: doc/theory.md 2.9), and omega = delta / xi.
 double beta(double xi, double delta, double dx)
 {
   if (xi <= delta - 0.5 * dx) return 1.0;
@@ -126,6 +126,53 @@ TEST(PairLPS, ForcesAreMinusTheEnergyGradient)
         EXPECT_NEAR(f[3 * (atom - 1) + d], -(ep - em) / (2.0 * h), 1e-6 * largest) << "atom " << atom << " " << coord;
       }
   }
+}
+
+// Stock LAMMPS peri/lps is an independent implementation of the same law in force densities, with
+// omega = 1/xi (a constant factor of omega cancels in omega / m) and the family |xi| <= delta: on
+// the same deformed block its force density times V is pdem/lps's force (influence inverse,
+// partial_volume no). Stock scales partners within half a lattice constant of the horizon and adds
+// a short-range force below 1.35 lattice constants: a lattice command of 1 nm after the atoms are
+// made turns both off. Tolerance 1e-9 of the largest force: the two sum each point's ~120 bonds in
+// another order (round-off ~1e-14 of a bond force).
+TEST(PairLPS, ForcesAreStockPeriLpsForceDensitiesTimesTheVolume)
+{
+  const double dx = 0.0005, delta = 3.0001 * dx, V = dx * dx * dx, nu = 0.3;
+  const std::string deform = "run 0\ndisplace_atoms all random 1e-5 1e-5 1e-5 4711 units box\nrun 0";
+  const std::string lattice = fmt::format(R"(units si
+atom_style peri
+atom_modify map array
+boundary s s s
+lattice sc {0}
+region box block 0 7 0 7 0 7
+create_box 1 box
+create_atoms 1 box
+set group all volume {1}
+)",
+                                          dx, V);
+  std::vector<double> stock, ours;
+  {
+    LammpsSession lmp("");
+    lmp.run(lattice + fmt::format("set group all density {}\nlattice sc 1e-9\npair_style peri/lps\n"
+                                  "pair_coeff * * {} {} {} 0.5 0.0\nthermo_style custom step pe\n",
+                                  rho, bulk_of(nu), shear_of(nu), delta) +
+            deform);
+    stock = lmp.gather("f", 3);
+  }
+  {
+    LammpsSession lmp;
+    lmp.run(lattice + fmt::format("set group all mass {}\npair_style pdem/lps {} partial_volume no\n"
+                                  "pair_coeff * * E {} nu {} rho {} s0 0.5\nthermo_style custom step pe\n",
+                                  rho * V, delta, E, nu, rho) +
+            deform);
+    ours = lmp.gather("f", 3);
+  }
+  ASSERT_EQ(stock.size(), ours.size());
+  double largest = 0.0;
+  for (double f : ours) largest = std::max(largest, std::fabs(f));
+  ASSERT_GT(largest, 0.0);
+  for (size_t k = 0; k < ours.size(); k++)
+    EXPECT_NEAR(ours[k], V * stock[k], 1e-9 * largest) << "atom " << k / 3 + 1 << " component " << k % 3;
 }
 
 // At nu = 1/4 (G = 3K/5) the force state is t = 9 K omega e / m: bond-based. With omega = delta/xi
@@ -267,6 +314,27 @@ TEST(PairLPS, WaveSpeedsMatchElasticityForAnyPoissonRatio)
                 "m/s (%.1f, %.1f)\n",
                 nu, a, p, cp, std::sqrt((K + 4.0 * G / 3.0) / rho), s, cs, std::sqrt(G / rho));
   }
+}
+
+// The global virial (from sum_i x_i (x) f_i over local points, with the bonds to ghosts corrected
+// per bond) equals the sum of the per-atom virials (tallied per bond), on a deformed block on 1 or
+// 2 ranks: compute pressure's tensor times the box volume is minus the sum of compute stress/atom.
+// Tolerance 1e-10 of the largest component: the two sum the same bond terms in another order.
+TEST(PairLPS, GlobalVirialIsTheSumOfThePerAtomVirials)
+{
+  const double dx = 0.0005, delta = 3.0001 * dx;
+  LammpsSession lmp;
+  lmp.run(block(dx, 9, 7, 6, fmt::format("pdem/lps {}", delta), lps_coeff(0.33)));
+  lmp.run("run 0\ndisplace_atoms all random 1e-5 1e-5 1e-5 4711 units box\n"
+          "compute p all pressure NULL virial\nthermo_style custom step vol c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6]\n"
+          "run 0");
+  const double volume = lmp.thermo("vol");
+  double global[6], largest = 0.0;
+  for (int k = 0; k < 6; k++) global[k] = lmp.global_compute("p", k) * volume, largest = std::max(largest, std::fabs(global[k]));
+  lmp.run("compute s all stress/atom NULL pair\ncompute sum all reduce sum c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]\n"
+          "thermo_style custom step c_sum[1] c_sum[2] c_sum[3] c_sum[4] c_sum[5] c_sum[6]\nrun 0");
+  ASSERT_GT(largest, 0.0);
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(-lmp.global_compute("sum", k), global[k], 1e-10 * largest) << "component " << k;
 }
 
 // Momentum to round-off and energy to velocity Verlet's error, in an elastic run of a cut block
