@@ -88,6 +88,27 @@ CASES = [
     ("pmb: atom style without volume", SPHERES + "pair_style pdem/pmb 0.003\npair_coeff * * E 1e9 rho 2200 s0 1e-3\nrun 0\n",
      "needs per-atom mass and volume"),
     ("pmb: type without coefficients", PD + PMB + "run 0\n", "All pair coeffs are not set"),
+    # pair pdem/lps (the shared glue's checks are BondedPair's: one case each that they reach it)
+    ("lps: no horizon", PD + "pair_style pdem/lps\n", "expected 'pair_style pdem/lps <horizon>"),
+    ("lps: text horizon", PD + "pair_style pdem/lps wide\n", "must be a positive length"),
+    ("lps: unknown influence", PD + "pair_style pdem/lps 0.003 influence cubic\n", "keyword influence expects inverse"),
+    ("lps: nu 0.5", PD + "pair_style pdem/lps 0.0030001\npair_coeff 1 1 E 1e9 nu 0.5 rho 2200 s0 5e-4\n",
+     "Poisson's ratio in (-1, 0.5)"),
+    ("lps: missing nu", PD + "pair_style pdem/lps 0.0030001\npair_coeff 1 1 E 1e9 rho 2200 s0 5e-4\n",
+     "needs E, nu, rho and s0"),
+    ("lps: G0", PD + "pair_style pdem/lps 0.0030001\npair_coeff 1 1 E 1e9 nu 0.3 rho 2200 G0 10\n",
+     "keyword G0 is pdem/pmb's"),
+    ("lps: E overflows", PD + "pair_style pdem/lps 0.0030001\npair_coeff * * E 1e300 nu 0.3 rho 2200 s0 5e-4\nrun 0\n",
+     "is not a finite number: E is out of range"),
+    ("lps: horizon larger than the box", PD + "pair_style pdem/lps 1e30\npair_coeff * * E 1e9 nu 0.3 rho 2200 s0 5e-4\n"
+     "run 0\n", "more than 100 times the box"),
+    ("lps: wrong mass", PD + "pair_style pdem/lps 0.0030001\npair_coeff * * E 1e9 nu 0.3 rho 2200 s0 5e-4\n"
+     "set type 1 mass 1.0\nrun 0\n", "has mass 1 but rho*volume"),
+    ("lps: beside pdem/pmb", PD + "pair_style hybrid/overlay pdem/pmb 0.0030001 pdem/lps 0.0030001\n"
+     "pair_coeff 1 1 pdem/pmb E 22.35e9 rho 2200 s0 5e-4\npair_coeff 2 2 pdem/lps E 22.35e9 nu 0.3 rho 2200 s0 5e-4\n"
+     "run 0\n", "may be used once per simulation, and not beside another bonded PD style"),
+    ("lps: respa", PD + "pair_style pdem/lps 0.0030001\npair_coeff * * E 1e9 nu 0.3 rho 2200 s0 5e-4\n"
+     "run_style respa 2 2\nrun 0\n", "pdem/lps does not support run_style respa"),
     # pair pdem/hertz/mindlin
     ("contact: unknown style keyword", SPHERES + "pair_style pdem/hertz/mindlin soft\n", "unknown keyword 'soft'"),
     ("contact: zero E", SPHERES + "pair_style pdem/hertz/mindlin\npair_coeff * * E 0 nu 0.3\n", "keyword E expects a positive"),

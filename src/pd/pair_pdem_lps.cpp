@@ -213,6 +213,7 @@ void PairLPS::families_ready()
     double sum = 0.0;
     for (int p = 0; p < bonds->npartner[i]; p++) {
       const int j = local_index_of(bonds->partner[i][p]);
+      if (j < 0) continue;    // (every partner is local or a ghost while families are built)
       const double xi = bonds->ref_length[i][p];
       sum += laws::weighted_volume_part(laws::influence(influence, xi, horizon) * partial_volume_of(i, j, xi) * vfrac[j],
                                         xi);
