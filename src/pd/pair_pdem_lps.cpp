@@ -331,6 +331,9 @@ void PairLPS::break_and_dilate()
   comm_forward = 1;
   forward_values = &volumetric;
   comm->forward_comm(this);
+  // P and Q side by side: the force loop reads both of a partner from one cache line.
+  coefficients.resize(2 * static_cast<size_t>(nall));
+  for (int i = 0; i < nall; i++) coefficients[2 * i] = volumetric[i], coefficients[2 * i + 1] = deviatoric[i];
 }
 
 // TALLY: forces only; energy and the global virial (the virial of bonds between local points from
@@ -344,7 +347,7 @@ template <int TALLY> void PairLPS::eval()
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
   const double *vfrac = atom->vfrac;
-  const double *P = volumetric.data(), *Q = deviatoric.data();
+  const double *pq = coefficients.data();
   const bool want_energy = eflag_global || eflag_atom, want_virial = vflag_either;
   if (ENERGY && !PER_ATOM && want_virial) force_before.assign(f, f + 3 * nlocal);
   double vsum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -361,7 +364,8 @@ template <int TALLY> void PairLPS::eval()
       const int j = bond.j;
       const double s = gs[g], dx = gdx[g], dy = gdy[g], dz = gdz[g];
       // Force on i per unit of (x_j - x_i): V_i V_j beta (t_ij + t_ji) / r.
-      const double fr = law_bonds[b].k_xi * laws::pair_state_per_omega_xi(P[i] + P[j], Q[i] + Q[j], s) / gr[g];
+      const double fr =
+          law_bonds[b].k_xi * laws::pair_state_per_omega_xi(pq[2 * i] + pq[2 * j], pq[2 * i + 1] + pq[2 * j + 1], s) / gr[g];
       fxi += fr * dx, fyi += fr * dy, fzi += fr * dz;
       const bool local_pair = bond.slot_j != ghost_slot;
       if (local_pair) f[3 * j] -= fr * dx, f[3 * j + 1] -= fr * dy, f[3 * j + 2] -= fr * dz;
@@ -500,7 +504,7 @@ double PairLPS::bond_list_bytes() const
 {
   const auto bytes = [](const auto &v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return BondedPair::bond_list_bytes() + bytes(law_bonds) + bytes(weighted_volume) + bytes(volumetric) +
-      bytes(deviatoric) + bytes(dilatation) + bytes(deviatoric_sum) + bytes(force_before);
+      bytes(deviatoric) + bytes(coefficients) + bytes(dilatation) + bytes(deviatoric_sum) + bytes(force_before);
 }
 
 double PairLPS::memory_usage() { return Pair::memory_usage() + bond_list_bytes(); }

@@ -52,6 +52,7 @@ class PairLPS : public BondedPair {
   // Per local and ghost point: m and the force state's coefficients (laws/lps.h) P of the last
   // evaluation and Q (P travels to ghosts every step, m and Q after every list update).
   std::vector<double> weighted_volume, volumetric, deviatoric;
+  std::vector<double> coefficients;      // P_0 Q_0 P_1 Q_1 ... for the force loop
   std::vector<double> dilatation;        // per local point, the last evaluation's theta
   std::vector<double> deviatoric_sum;    // per local point, energy steps only: sum_j k xi^2 s^2
   bool ghost_constants_current = false;  // ghosts' m and Q communicated for this list
