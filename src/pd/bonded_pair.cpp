@@ -69,6 +69,17 @@ void BondedPair::allocate_types()
   }
 }
 
+void BondedPair::read_horizon(int narg, char **arg, const char *usage)
+{
+  if (narg < 1) error->all(FLERR, "Illegal pair_style {} command: expected '{}'", style_name(), usage);
+  horizon = utils::is_double(arg[0]) ? text_to_double(arg[0]) : 0.0;
+  if (!(std::isfinite(horizon) && horizon > 0.0))
+    error->all(FLERR, "pair_style {}: the horizon (first argument) must be a positive length, got '{}'", style_name(),
+               arg[0]);
+  partial_volume = true;
+  surface_correction = false;
+}
+
 bool BondedPair::bonded_keyword(const ArgReader &args, int narg, char **arg, int iarg)
 {
   if (strcmp(arg[iarg], "partial_volume") == 0) partial_volume = args.yes_no(narg, arg, iarg);

@@ -71,6 +71,9 @@ class BondedPair : public LAMMPS_NS::Pair, public BondedModel {
 
   // allocate(): setflag, cutsq and density for every type (the law allocates the rest).
   void allocate_types();
+  // pair_style's first argument, the horizon (a usage line for the message when it is missing),
+  // and the shared keywords' defaults.
+  void read_horizon(int narg, char **arg, const char *usage);
   // Keywords of every bonded style (partial_volume, surface_correction); true if arg[iarg] was one.
   bool bonded_keyword(const ArgReader &args, int narg, char **arg, int iarg);
   // init_style() in three parts, in this order: the atom style, integrator, dimension and the one

@@ -70,15 +70,7 @@ void PairLPS::allocate()
 void PairLPS::settings(int narg, char **arg)
 {
   const ArgReader args{error, lmp, "pair_style pdem/lps"};
-  if (narg < 1)
-    error->all(FLERR, "Illegal pair_style pdem/lps command: expected 'pair_style pdem/lps <horizon> "
-                      "[partial_volume yes|no] [influence inverse|uniform]'");
-  horizon = utils::is_double(arg[0]) ? text_to_double(arg[0]) : 0.0;
-  if (!(std::isfinite(horizon) && horizon > 0.0))
-    error->all(FLERR, "pair_style pdem/lps: the horizon (first argument) must be a positive length, got '{}'",
-               arg[0]);
-  partial_volume = true;
-  surface_correction = false;
+  read_horizon(narg, arg, "pair_style pdem/lps <horizon> [partial_volume yes|no] [influence inverse|uniform]");
   influence = laws::Influence::inverse;
   for (int iarg = 1; iarg < narg; iarg += 2) {
     if (strcmp(arg[iarg], "surface_correction") == 0)

@@ -89,15 +89,9 @@ void PairPMB::allocate()
 void PairPMB::settings(int narg, char **arg)
 {
   const ArgReader args{error, lmp, "pair_style pdem/pmb"};
-  if (narg < 1)
-    error->all(FLERR, "Illegal pair_style pdem/pmb command: expected 'pair_style pdem/pmb <horizon> "
-                      "[partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no] [precision double|mixed]'");
-  horizon = utils::is_double(arg[0]) ? text_to_double(arg[0]) : 0.0;
-  if (!(std::isfinite(horizon) && horizon > 0.0))
-    error->all(FLERR, "pair_style pdem/pmb: the horizon (first argument) must be a positive length, got '{}'",
-               arg[0]);
-  partial_volume = true;
-  surface_correction = false;
+  read_horizon(narg, arg,
+               "pair_style pdem/pmb <horizon> [partial_volume yes|no] [surface_correction yes|no] [lattice_rows yes|no] "
+               "[precision double|mixed]");
   lattice_rows = true;
   mixed_precision = false;
   for (int iarg = 1; iarg < narg; iarg += 2) {

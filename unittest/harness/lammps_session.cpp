@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <numeric>
+#include <tuple>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -246,6 +250,51 @@ std::string scratch_path(const std::string &file)
       (std::string(info->test_suite_name()) + "." + info->name() + ".np" + std::to_string(np));
   std::filesystem::create_directories(dir);
   return (dir / file).string();
+}
+
+SiteSnapshot site_snapshot(LammpsSession &lmp, const std::vector<double> &x0, const std::string &positions,
+                           const std::string &damage_name)
+{
+  const auto x = lmp.gather(positions, 3), damage = lmp.gather(damage_name, 1);
+  std::vector<size_t> order(damage.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto key = [&](size_t i) {
+    return std::make_tuple(std::lround(x0[3 * i + 2] / 1e-5), std::lround(x0[3 * i + 1] / 1e-5),
+                           std::lround(x0[3 * i] / 1e-5));
+  };
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  SiteSnapshot s;
+  for (size_t i : order) {
+    for (int d = 0; d < 3; d++) s.x.push_back(x[3 * i + d]);
+    s.damage.push_back(damage[i]);
+  }
+  return s;
+}
+
+SiteSnapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, const std::string &commands,
+                              const std::string &positions)
+{
+  lmp.run(scene);
+  const auto x0 = lmp.gather("x", 3);
+  lmp.run(commands);
+  return site_snapshot(lmp, x0, positions);
+}
+
+void expect_same_sites(const SiteSnapshot &a, const SiteSnapshot &b, double xtol, const std::string &what,
+                       bool must_break)
+{
+  ASSERT_EQ(a.x.size(), b.x.size());
+  double worst = 0.0;
+  size_t at = 0;
+  for (size_t k = 0; k < a.x.size(); k++)
+    if (std::fabs(a.x[k] - b.x[k]) > worst) worst = std::fabs(a.x[k] - b.x[k]), at = k;
+  if (worst > xtol) std::printf("worst at %zu: %g vs %g\n", at, a.x[at], b.x[at]);
+  EXPECT_LE(worst, xtol) << what << ": largest position difference";
+  int differ = 0;
+  for (size_t k = 0; k < a.damage.size(); k++) differ += std::fabs(a.damage[k] - b.damage[k]) > 1e-12;
+  EXPECT_EQ(differ, 0) << what << ": points whose damage differs";
+  if (must_break)
+    EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
 }
 
 }    // namespace PDEM::test

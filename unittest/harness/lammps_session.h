@@ -115,6 +115,21 @@ std::string two_sphere_scene(double R, double gap, double v, const std::string &
 std::string ball_over_bed(double R, double z0, double vx, double vz, const std::string &pair_lines,
                           const std::string &extra = "", const std::string &preamble = "");
 
+// Per-atom positions and damage keyed by lattice site (atom IDs depend on how many ranks created
+// the atoms): site_snapshot() orders the gathered `positions` (3 values per atom, e.g. "x" or
+// unwrapped coordinates from a compute) and `damage` by the sites x0 gathered at the start.
+struct SiteSnapshot {
+  std::vector<double> x, damage;
+};
+SiteSnapshot site_snapshot(LammpsSession &lmp, const std::vector<double> &x0, const std::string &positions = "x",
+                           const std::string &damage = "c_dmg");
+// Runs `scene`, gathers the sites, runs `commands` and takes the snapshot.
+SiteSnapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, const std::string &commands,
+                              const std::string &positions = "x");
+// Positions within xtol, the same damage everywhere (1e-12), and (must_break) some damage in a.
+void expect_same_sites(const SiteSnapshot &a, const SiteSnapshot &b, double xtol, const std::string &what,
+                       bool must_break = true);
+
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);
 

@@ -17,6 +17,7 @@
 
 using PDEM::test::LammpsSession;
 using PDEM::test::scratch_path;
+using PDEM::test::SiteSnapshot;
 
 namespace {
 
@@ -417,42 +418,10 @@ thermo_style custom step pe
 )";
 }
 
-struct Snapshot {
-  std::vector<double> x, damage;
-};
-
-// Positions and damage keyed by lattice site (IDs depend on how many ranks created the atoms).
-Snapshot snapshot(LammpsSession &lmp, const std::vector<double> &x0)
-{
-  const auto x = lmp.gather("x", 3), damage = lmp.gather("c_dmg", 1);
-  std::vector<size_t> order(damage.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto key = [&](size_t i) {
-    return std::make_tuple(std::lround(x0[3 * i + 2] / 1e-5), std::lround(x0[3 * i + 1] / 1e-5),
-                           std::lround(x0[3 * i] / 1e-5));
-  };
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
-  Snapshot s;
-  for (size_t i : order) {
-    for (int d = 0; d < 3; d++) s.x.push_back(x[3 * i + d]);
-    s.damage.push_back(damage[i]);
-  }
-  return s;
-}
-
-// Tolerance: forces are summed in another order, so positions differ by round-off (~1e-16 of the
-// 8 mm block per step, amplified by the breaking dynamics); 1e-13 m is ~2e-10 of the spacing.
-void expect_same(const Snapshot &a, const Snapshot &b, const std::string &what)
-{
-  ASSERT_EQ(a.x.size(), b.x.size());
-  double worst = 0.0;
-  for (size_t k = 0; k < a.x.size(); k++) worst = std::max(worst, std::fabs(a.x[k] - b.x[k]));
-  EXPECT_LE(worst, 1e-13) << what << ": largest position difference";
-  int differ = 0;
-  for (size_t k = 0; k < a.damage.size(); k++) differ += std::fabs(a.damage[k] - b.damage[k]) > 1e-12;
-  EXPECT_EQ(differ, 0) << what << ": points whose damage differs";
-  EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
-}
+// Tolerance of the comparisons below: forces are summed in another order, so positions differ by
+// round-off (~1e-16 of the 8 mm block per step, amplified by the breaking dynamics); 1e-13 m is
+// ~2e-10 of the spacing.
+constexpr double same_run_tolerance = 1e-13;
 
 }    // namespace
 
@@ -463,13 +432,10 @@ TEST(PairLPS, OneAndTwoRanksAgree)
   if (LammpsSession::world_size() != 2) GTEST_SKIP() << "runs under mpirun -np 2 (ctest test_pair_lps_np2)";
   PDEM::test::compare_one_and_all_ranks(
       [](LammpsSession &lmp, const std::string &preamble) {
-        lmp.run(punched_block(preamble));
-        const auto x0 = lmp.gather("x", 3);
-        lmp.run("run 300");
-        return snapshot(lmp, x0);
+        return PDEM::test::run_and_snapshot(lmp, punched_block(preamble), "run 300");
       },
-      [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
-        expect_same(serial, parallel, newton);
+      [](const SiteSnapshot &serial, const SiteSnapshot &parallel, const std::string &newton) {
+        PDEM::test::expect_same_sites(serial, parallel, same_run_tolerance, newton);
       });
 }
 
@@ -479,22 +445,22 @@ TEST(PairLPS, OneAndTwoRanksAgree)
 TEST(PairLPS, RestartFileContinuesTheRun)
 {
   const std::string file = scratch_path("lps.restart");
-  Snapshot straight, continued;
+  SiteSnapshot straight, continued;
   std::vector<double> x0;
   {
     LammpsSession lmp;
     lmp.run(punched_block(""));
     x0 = lmp.gather("x", 3);
     lmp.run("run 150\nwrite_restart " + file + "\nrun 150");
-    straight = snapshot(lmp, x0);
+    straight = PDEM::test::site_snapshot(lmp, x0);
   }
   {
     LammpsSession lmp;
     lmp.run(PDEM::test::pd_deck_header() + "read_restart " + file +
             "\ncompute dmg all pdem/damage/atom\nfix nve all nve\ntimestep 1e-8\nrun 150");
-    continued = snapshot(lmp, x0);
+    continued = PDEM::test::site_snapshot(lmp, x0);
   }
-  expect_same(straight, continued, "continued from the restart file");
+  PDEM::test::expect_same_sites(straight, continued, same_run_tolerance, "continued from the restart file");
 }
 
 TEST(PairLPS, BadInputGivesClearErrors)

@@ -21,6 +21,9 @@
 
 using PDEM::test::LammpsSession;
 using PDEM::test::scratch_path;
+using Snapshot = PDEM::test::SiteSnapshot;
+using PDEM::test::run_and_snapshot;
+using PDEM::test::site_snapshot;
 
 namespace {
 
@@ -404,55 +407,6 @@ thermo_style custom step pe
 )";
 }
 
-// Per-atom results keyed by lattice site: atom IDs depend on how many ranks created the atoms.
-struct Snapshot {
-  std::vector<double> x, damage;
-};
-
-// `positions`: a per-atom quantity of 3 values, e.g. unwrapped coordinates from a compute.
-Snapshot snapshot(LammpsSession &lmp, const std::vector<double> &x0, const std::string &positions = "x")
-{
-  const auto x = lmp.gather(positions, 3), damage = lmp.gather("c_dmg", 1);
-  const size_t n = damage.size();
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  auto key = [&](size_t i) { return std::make_tuple(std::lround(x0[3 * i + 2] / 1e-5), std::lround(x0[3 * i + 1] / 1e-5),
-                                                    std::lround(x0[3 * i] / 1e-5)); };
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
-  Snapshot s;
-  for (size_t i : order) {
-    for (int d = 0; d < 3; d++) s.x.push_back(x[3 * i + d]);
-    s.damage.push_back(damage[i]);
-  }
-  return s;
-}
-
-// Runs `commands` after gathering the reference positions.
-Snapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, const std::string &commands,
-                          const std::string &positions = "x")
-{
-  lmp.run(scene);
-  const auto x0 = lmp.gather("x", 3);
-  lmp.run(commands);
-  return snapshot(lmp, x0, positions);
-}
-
-void expect_same(const Snapshot &a, const Snapshot &b, double xtol, const std::string &what, bool must_break = true)
-{
-  ASSERT_EQ(a.x.size(), b.x.size());
-  double worst = 0.0;
-  size_t at = 0;
-  for (size_t k = 0; k < a.x.size(); k++)
-    if (std::fabs(a.x[k] - b.x[k]) > worst) worst = std::fabs(a.x[k] - b.x[k]), at = k;
-  if (worst > xtol) std::printf("worst at %zu: %g vs %g\n", at, a.x[at], b.x[at]);
-  EXPECT_LE(worst, xtol) << what << ": largest position difference";
-  int differ = 0;
-  for (size_t k = 0; k < a.damage.size(); k++) differ += std::fabs(a.damage[k] - b.damage[k]) > 1e-12;
-  EXPECT_EQ(differ, 0) << what << ": points whose damage differs";
-  if (must_break)
-    EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
-}
-
 }    // namespace
 
 // The same breaking run on 1 and on 2 ranks (split across the bonds), newton on and off.
@@ -467,7 +421,7 @@ TEST(PairPMB, OneAndTwoRanksAgree)
         return run_and_snapshot(lmp, punched_block(preamble), "run 300");
       },
       [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
-        expect_same(serial, parallel, 1e-13, newton);
+        PDEM::test::expect_same_sites(serial, parallel, 1e-13, newton);
       });
   // The same with the compression-raised critical stretch (alpha): per-point raises travel to
   // ghosts with atom style peri's s0.
@@ -476,7 +430,7 @@ TEST(PairPMB, OneAndTwoRanksAgree)
         return run_and_snapshot(lmp, punched_block(preamble, "alpha 0.25"), "run 300");
       },
       [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
-        expect_same(serial, parallel, 1e-13, "alpha 0.25, " + newton);
+        PDEM::test::expect_same_sites(serial, parallel, 1e-13, "alpha 0.25, " + newton);
       });
   // Plastic bonds on a block sliding through its periodic x boundary at 250 m/s (0.75 mm = 1.5
   // spacings in the run): points migrate between the ranks, and all are re-sorted every 10 steps,
@@ -489,7 +443,7 @@ TEST(PairPMB, OneAndTwoRanksAgree)
                                 "c_unwrapped");
       },
       [](const Snapshot &serial, const Snapshot &parallel, const std::string &newton) {
-        expect_same(serial, parallel, 1e-13, "yield 3e-4, sliding, " + newton);
+        PDEM::test::expect_same_sites(serial, parallel, 1e-13, "yield 3e-4, sliding, " + newton);
       });
 }
 
@@ -528,7 +482,7 @@ TEST(PairPMB, LatticeRowsGiveTheListsRun)
     double pe_rows = 0.0, pe_list = 0.0, in_rows = 0.0, in_rows_off = 0.0;
     const Snapshot rows = punched(coeff, "yes", pe_rows, in_rows);
     const Snapshot list = punched(coeff, "no", pe_list, in_rows_off);
-    expect_same(rows, list, 1e-13, "lattice rows against the list");
+    PDEM::test::expect_same_sites(rows, list, 1e-13, "lattice rows against the list");
     EXPECT_NEAR(pe_rows, pe_list, 1e-12 * std::fabs(pe_list));
     // The block has 1,377 points and 82,841 bonds (sites 0..16 x 0..8 x 0..8): on one rank most must
     // be in rows (73,703; 65,000 needs the points at the block's faces in their lattice rows, with
@@ -638,7 +592,7 @@ TEST(PairPMB, MixedPrecisionWithoutMatchingReferencePositionsKeepsTheList)
         ref, punched_block("newton on", "", "s s s", "lattice_rows no") + "change_box all x scale 1.001 y scale 1.001 z scale 1.001 remap\n",
         "run 100");
   }
-  expect_same(mixed, list, 0.0, "mixed without rows against the list", false);
+  PDEM::test::expect_same_sites(mixed, list, 0.0, "mixed without rows against the list", false);
 }
 
 // Mixed precision where x0 matches the families except at a few points: the points of one lattice
@@ -783,7 +737,7 @@ TEST(PairPMB, PlasticSetsSurviveReneighbouring)
   };
   const Snapshot once = punched("neigh_modify every 1000 delay 0 check no");
   const Snapshot often = punched("neigh_modify every 10 delay 0 check no");
-  expect_same(once, often, 1e-13, "re-neighboured every 10 steps", false);
+  PDEM::test::expect_same_sites(once, often, 1e-13, "re-neighboured every 10 steps", false);
   // The sets must matter in this scene: without plasticity the punched zone ends elsewhere.
   const Snapshot elastic = punched("neigh_modify every 1000 delay 0 check no", "s0 1e-2");
   double apart = 0.0;
@@ -825,7 +779,7 @@ std::pair<Snapshot, Snapshot> straight_and_restarted(const std::string &coeff, c
   lmp.run("read_restart " + file + "\ncompute dmg all pdem/damage/atom\nfix nve all nve\n" + after);
   lmp.run(fmt::format("run {}", total - at));
   if (check) check(lmp);
-  return {straight, snapshot(lmp, x0)};
+  return {straight, site_snapshot(lmp, x0)};
 }
 
 }    // namespace
@@ -839,7 +793,7 @@ TEST_P(PairPMBRestart, ContinuesTheRun)
   const auto [straight, continued] = straight_and_restarted(
       extra, "", 150, 300, "pmb" + std::to_string(extra.size()));
   // Atoms come back in another local order, so sums run in another order: round-off only.
-  expect_same(straight, continued, 1e-13, "restart " + extra);
+  PDEM::test::expect_same_sites(straight, continued, 1e-13, "restart " + extra);
 }
 
 // The precision keyword comes back from a restart file: an elastic block (nothing breaks, so the
@@ -852,7 +806,7 @@ TEST(PairPMB, MixedPrecisionComesBackFromARestartFile)
       "compute rows all pair pdem/pmb\nthermo_style custom step pe c_rows[2]", [](LammpsSession &lmp) {
         EXPECT_GT(lmp.global_compute("rows", 1), 40000.0) << "bonds in single-precision rows after the restart";
       });
-  expect_same(straight, continued, 1e-13, "restart with precision mixed", false);
+  PDEM::test::expect_same_sites(straight, continued, 1e-13, "restart with precision mixed", false);
 }
 
 INSTANTIATE_TEST_SUITE_P(PairPMB, PairPMBRestart,
@@ -1280,7 +1234,7 @@ TEST(PairPMB, RowsKeepTheirBondsWhenADamagedBodyIsListedAgain)
         in_rows_after = lmp.global_compute("rows", 0);
         damage_sum = lmp.global_compute("dsum");
       });
-  expect_same(straight, continued, 1e-13, "restart of a damaged block, rows compiled with broken bonds");
+  PDEM::test::expect_same_sites(straight, continued, 1e-13, "restart of a damaged block, rows compiled with broken bonds");
   std::printf("damage sum %.1f of 1377 points, bonds in rows after the restart %.0f\n", damage_sum, in_rows_after);
   ASSERT_GT(damage_sum, 300.0) << "the block must be badly damaged at the restart";
   // 73,703 of the intact block's 82,841 bonds are in rows (LatticeRowsGiveTheListsRun); with a
