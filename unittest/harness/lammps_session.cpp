@@ -297,4 +297,15 @@ void expect_same_sites(const SiteSnapshot &a, const SiteSnapshot &b, double xtol
     EXPECT_GT(*std::max_element(a.damage.begin(), a.damage.end()), 0.0) << what << ": the scene must break bonds";
 }
 
+double central_difference_force(LammpsSession &lmp, int atom, int axis, double x0, double h)
+{
+  const char *coord = axis == 0 ? "x" : axis == 1 ? "y" : "z";
+  lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 + h));
+  const double ep = lmp.thermo("pe");
+  lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 - h));
+  const double em = lmp.thermo("pe");
+  lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0));
+  return -(ep - em) / (2.0 * h);
+}
+
 }    // namespace PDEM::test

@@ -130,6 +130,10 @@ SiteSnapshot run_and_snapshot(LammpsSession &lmp, const std::string &scene, cons
 void expect_same_sites(const SiteSnapshot &a, const SiteSnapshot &b, double xtol, const std::string &what,
                        bool must_break = true);
 
+// -dE/dx of the session's potential energy (thermo pe) along `axis` (0..2) of atom `atom` (an ID)
+// at coordinate x0, by central differences with step h (the atom is put back at x0 afterwards).
+double central_difference_force(LammpsSession &lmp, int atom, int axis, double x0, double h);
+
 // Folder for files a test writes (restart files, logs): unique per test, shared by its ranks.
 std::string scratch_path(const std::string &file);
 

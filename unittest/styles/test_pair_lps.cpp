@@ -117,14 +117,8 @@ TEST(PairLPS, ForcesAreMinusTheEnergyGradient)
     const double h = 1e-9;
     for (int atom : {1, 31, 63, 125})
       for (int d = 0; d < 3; d++) {
-        const double x0 = x[3 * (atom - 1) + d];
-        const char *coord = d == 0 ? "x" : d == 1 ? "y" : "z";
-        lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 + h));
-        const double ep = lmp.thermo("pe");
-        lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 - h));
-        const double em = lmp.thermo("pe");
-        lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0));
-        EXPECT_NEAR(f[3 * (atom - 1) + d], -(ep - em) / (2.0 * h), 1e-6 * largest) << "atom " << atom << " " << coord;
+        const double fd = PDEM::test::central_difference_force(lmp, atom, d, x[3 * (atom - 1) + d], h);
+        EXPECT_NEAR(f[3 * (atom - 1) + d], fd, 1e-6 * largest) << "atom " << atom << " axis " << d;
       }
   }
 }

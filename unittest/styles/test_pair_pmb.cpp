@@ -148,14 +148,8 @@ TEST(PairPMB, ForcesAreMinusTheEnergyGradient)
   const double h = 1e-9;    // 1e-6 dx: truncation error ~h^2 f''' is far below round-off here
   for (int atom : {1, 31, 63, 125}) {
     for (int d = 0; d < 3; d++) {
-      const double x0 = x[3 * (atom - 1) + d];
       const char *coord = d == 0 ? "x" : d == 1 ? "y" : "z";
-      lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 + h));
-      const double ep = lmp.thermo("pe");
-      lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0 - h));
-      const double em = lmp.thermo("pe");
-      lmp.run(fmt::format("set atom {} {} {:.17g}\nrun 0", atom, coord, x0));
-      const double fd = -(ep - em) / (2.0 * h);
+      const double fd = PDEM::test::central_difference_force(lmp, atom, d, x[3 * (atom - 1) + d], h);
       const double analytic = f[3 * (atom - 1) + d];
       // Round-off of the energy difference: ~1e-16 * pe / h relative to forces of order 1e-2 N.
       EXPECT_NEAR(analytic, fd, 1e-5 * std::fabs(analytic) + 1e-9)
