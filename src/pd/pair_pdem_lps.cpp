@@ -131,9 +131,8 @@ void PairLPS::coeff(int narg, char **arg)
         youngs[i] = e;
         poisson[i] = nu;
         density[i] = rho;
-      } else if (!given(s0))
-        error->all(FLERR, "pair_coeff (pdem/lps) {} {}: an interface takes its critical stretch s0", i, j);
-      crit_stretch_in[i][j] = s0;
+      }
+      crit_stretch_in[i][j] = s0;    // an interface line without s0 takes the mean of its types' (derive_pair)
       setflag[i][j] = 1;
       count++;
     }

@@ -480,7 +480,6 @@ TEST(PairLPS, BadInputGivesClearErrors)
       {"pair_coeff 1 1 " + good + " alpha 0.25", "keyword alpha is pdem/pmb's"},
       {"pair_coeff 1 1 " + good + " spin 1", "unknown keyword 'spin' (known: E nu rho s0)"},
       {"pair_coeff 1 2 " + good, "E, nu and rho belong to one type"},
-      {"pair_coeff 1 1 " + good + "\npair_coeff 2 2 " + good + "\npair_coeff 1 2", "an interface takes its critical stretch s0"},
       {"pair_coeff 1 1 " + good + "\nrun 0", "All pair coeffs are not set"},
       {"pair_coeff * * " + good + "\nset group all mass 1.0\nrun 0", "has mass 1 but rho*volume"},
   });
